@@ -37,6 +37,7 @@ if(SAVIOUR_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
 endif()
 
+add_subdirectory(components/dds/codegen)
 add_subdirectory(idl)
 add_subdirectory(components)
 if(SAVIOUR_BUILD_TESTS)

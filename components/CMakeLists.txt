@@ -1,2 +1,2 @@
 add_subdirectory(dds)
-add_subdirectory(tools)
+

@@ -1,0 +1,52 @@
+# components/dds: the vendor-neutral pub/sub layer every component uses.
+
+# Headers only: what generated message code needs (MessageTraits) without linking DDS.
+add_library(saviour_dds_api INTERFACE)
+target_include_directories(saviour_dds_api INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# JSON/YAML reflection of generated types; no DDS either.
+add_library(saviour_dds_reflection INTERFACE)
+target_link_libraries(saviour_dds_reflection INTERFACE saviour_dds_api yaml-cpp
+                      nlohmann_json::nlohmann_json)
+
+# The built-in QoS profiles are launch_configs/qos.yaml, compiled in.
+set(qos_yaml ${CMAKE_SOURCE_DIR}/launch_configs/qos.yaml)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${qos_yaml})
+file(READ ${qos_yaml} SAVIOUR_QOS_YAML)
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_qos.cc
+     CONTENT "// Generated from launch_configs/qos.yaml. Do not edit.\nnamespace saviour::dds {\nextern const char* const kBuiltInQosYaml;\nconst char* const kBuiltInQosYaml = R\"saviour_qos(@SAVIOUR_QOS_YAML@)saviour_qos\";\n}\n"
+     @ONLY)
+
+saviour_library(saviour_dds
+  SRCS
+    src/backend_registry.cc
+    src/executor.cc
+    src/fake_backend.cc
+    src/log.cc
+    src/names.cc
+    src/node.cc
+    src/parameters.cc
+    src/qos.cc
+    src/type_support.cc
+    fastdds/fastdds_backend.cc
+    ${CMAKE_CURRENT_BINARY_DIR}/builtin_qos.cc
+  DEPS fastrtps
+  PUBLIC_DEPS saviour_dds_api saviour_msgs yaml-cpp fmt::fmt Threads::Threads)
+
+# Run-time type lookup for tools.
+saviour_library(saviour_dds_registry
+  SRCS src/type_registry.cc
+  PUBLIC_DEPS saviour_dds saviour_msgs_registry)
+
+if(FALSE)
+saviour_test(dds_unit_test
+  SRCS
+    src/names_test.cc
+    src/qos_test.cc
+    src/parameters_test.cc
+    src/reflection_test.cc
+    src/node_fake_test.cc
+  DEPS saviour_dds_registry)
+endif()
+
+add_subdirectory(tools)

@@ -1,0 +1,17 @@
+#include <cstdlib>
+
+#include "../fastdds/fastdds_backend.h"
+#include "fake_backend.h"
+#include "saviour/dds/backend.h"
+
+namespace saviour::dds {
+
+Result<Backend*> GetBackend(const std::string& name) {
+  std::string chosen = name;
+  if (chosen.empty() && std::getenv("SAVIOUR_DDS") != nullptr) chosen = std::getenv("SAVIOUR_DDS");
+  if (chosen.empty() || chosen == "fastdds") return &FastDdsBackend();
+  if (chosen == "fake") return &FakeBackend();
+  return Status::Error("unknown DDS backend '" + chosen + "' (SAVIOUR_DDS or --dds: fastdds, fake)");
+}
+
+}  // namespace saviour::dds

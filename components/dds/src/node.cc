@@ -1,0 +1,283 @@
+#include "saviour/dds/node.h"
+
+#include <cstdlib>
+
+#include "rosgraph_msgs/msg/Clock.h"
+#include "saviour/dds/generated_types.h"
+#include "saviour/dds/names.h"
+
+namespace saviour::dds {
+
+SubscriptionBase::~SubscriptionBase() = default;
+
+Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOptions defaults) {
+  NodeOptions options = std::move(defaults);
+  std::vector<std::string> param_files;
+  std::vector<std::string> assignments;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](std::string* out) -> Status {
+      if (i + 1 >= argc) return Status::Error("argument " + arg + " needs a value");
+      *out = argv[++i];
+      return Status();
+    };
+    std::string v;
+    Status s;
+    if (arg == "--name") {
+      s = value(&options.name);
+    } else if (arg == "--namespace") {
+      s = value(&options.namespace_);
+    } else if (arg == "--domain") {
+      s = value(&v);
+      char* end = nullptr;
+      long domain = std::strtol(v.c_str(), &end, 10);
+      if (s.ok() && (end == v.c_str() || *end != '\0' || domain < 0 || domain > 232)) {
+        s = Status::Error("--domain '" + v + "': expected an integer 0..232");
+      }
+      options.domain_id = static_cast<int>(domain);
+    } else if (arg == "--dds") {
+      s = value(&options.backend);
+    } else if (arg == "--qos-file") {
+      s = value(&options.qos_file);
+    } else if (arg == "--params-file") {
+      s = value(&v);
+      param_files.push_back(v);
+    } else if (arg == "-p" || arg == "--param") {
+      s = value(&v);
+      assignments.push_back(v);
+    } else if (arg == "--use-sim-time") {
+      options.use_sim_time = true;
+    } else if (arg == "--log-level") {
+      s = value(&v);
+      options.log_level = ParseLogLevel(v);
+      if (s.ok() && !options.log_level) {
+        s = Status::Error("--log-level '" + v + "': expected debug, info, warn or error");
+      }
+    } else {
+      s = Status::Error("unknown argument '" + arg +
+                        "' (node arguments: --name --namespace --domain --dds --qos-file "
+                        "--params-file -p name:=value --use-sim-time --log-level)");
+    }
+    if (!s.ok()) return s;
+  }
+  for (const auto& file : param_files) {
+    if (Status s = options.parameters.LoadFile(file, options.name); !s.ok()) return s;
+  }
+  for (const auto& assignment : assignments) {
+    if (Status s = options.parameters.SetFromArgument(assignment); !s.ok()) return s;
+  }
+  if (options.parameters.Has("use_sim_time")) {
+    options.use_sim_time = options.parameters.Get<bool>("use_sim_time", false).value();
+  }
+  return options;
+}
+
+Node::Node(NodeOptions options)
+    : options_(std::move(options)),
+      logger_(options_.name, options_.log_level.value_or(Logger::DefaultLevel())) {}
+
+Node::~Node() {
+  if (executor_ != nullptr && executor_ != own_executor_.get()) executor_->Remove(*this);
+  clock_subscription_.reset();
+}
+
+Result<std::unique_ptr<Node>> Node::Create(NodeOptions options) {
+  auto ns = NormalizeNamespace(options.namespace_);
+  if (!ns.ok()) return ns.status();
+  options.namespace_ = ns.value();
+  if (options.name.empty()) return Status::Error("node name is empty");
+  std::unique_ptr<Node> node(new Node(std::move(options)));
+  if (Status s = node->Init(); !s.ok()) return s;
+  return node;
+}
+
+Status Node::Init() {
+  const std::string display =
+      options_.namespace_ == "/" ? options_.name : options_.namespace_.substr(1) + "." + options_.name;
+  logger_ = Logger(display, logger_.level());
+
+  std::string qos_file = options_.qos_file;
+  if (qos_file.empty() && std::getenv("SAVIOUR_QOS_FILE")) qos_file = std::getenv("SAVIOUR_QOS_FILE");
+  if (qos_file.empty()) {
+    qos_ = &QosProfileSet::BuiltIn();
+  } else {
+    auto loaded = QosProfileSet::LoadFile(qos_file);
+    if (!loaded.ok()) return loaded.status();
+    owned_qos_ = std::make_unique<QosProfileSet>(std::move(loaded).value());
+    qos_ = owned_qos_.get();
+  }
+
+  auto backend = GetBackend(options_.backend);
+  if (!backend.ok()) return backend.status();
+  backend_ = backend.value();
+  ParticipantOptions participant_options;
+  participant_options.domain_id = options_.domain_id;
+  participant_options.name = options_.namespace_ == "/" ? options_.name
+                                                        : options_.namespace_ + "/" + options_.name;
+  participant_options.on_discovery = options_.on_discovery;
+  auto participant = backend_->CreateParticipant(participant_options);
+  if (!participant.ok()) return participant.status();
+  participant_ = std::move(participant).value();
+
+  own_executor_ = std::make_unique<Executor>();
+  own_executor_->Add(*this);
+
+  if (options_.use_sim_time) {
+    auto clock = CreateSubscription<rosgraph_msgs::msg::Clock>(
+        "/clock", "clock", [this](const rosgraph_msgs::msg::Clock& msg, const SampleInfo&) {
+          const int64_t ns = static_cast<int64_t>(msg.clock().sec()) * 1000000000LL +
+                             msg.clock().nanosec();
+          // Time only moves forward; a replayed or restarted clock is logged, not obeyed.
+          if (ns < sim_time_ns_.load()) {
+            logger_.Warn("/clock went back from {} to {} ns; ignored", sim_time_ns_.load(), ns);
+            return;
+          }
+          sim_time_ns_.store(ns);
+        });
+    if (!clock.ok()) return clock.status();
+    clock_subscription_ = clock.value();
+  }
+  return Status();
+}
+
+void Node::SetExecutor(Executor* executor) {
+  // Leaving another executor falls back to the node's own.
+  executor_ = executor != nullptr ? executor : own_executor_.get();
+}
+
+int64_t Node::NowNs() const {
+  if (options_.use_sim_time) return sim_time_ns_.load();
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string Node::DdsName(const std::string& ros_topic) { return DdsTopicName(ros_topic); }
+
+Status Node::Prepare(const std::string& topic, const QosSpec& spec, std::string* resolved,
+                     QosProfile* qos) const {
+  auto name = ResolveTopicName(topic, options_.namespace_, options_.name);
+  if (!name.ok()) return name.status();
+  if (spec.profile()) {
+    *qos = *spec.profile();
+  } else {
+    auto found = qos_->Get(spec.name());
+    if (!found.ok()) return found.status();
+    *qos = found.value();
+  }
+  *resolved = name.value();
+  return Status();
+}
+
+Status Node::AttachWriter(GenericPublisher* publisher, const std::string& topic,
+                          const TypeSupport& type, const QosSpec& spec) {
+  QosProfile qos;
+  if (Status s = Prepare(topic, spec, &publisher->topic_, &qos); !s.ok()) return s;
+  publisher->counters_ = std::make_shared<EndpointCounters>();
+  auto writer = participant_->CreateWriter(DdsName(publisher->topic_), type, qos,
+                                           EventSink(publisher->topic_, publisher->counters_));
+  if (!writer.ok()) return writer.status();
+  publisher->writer_ = std::move(writer).value();
+  return Status();
+}
+
+Result<std::shared_ptr<GenericPublisher>> Node::CreateGenericPublisher(const std::string& topic,
+                                                                       const TypeSupport& type,
+                                                                       const QosSpec& qos) {
+  std::shared_ptr<GenericPublisher> publisher(new GenericPublisher("", nullptr, nullptr));
+  if (Status s = AttachWriter(publisher.get(), topic, type, qos); !s.ok()) return s;
+  return publisher;
+}
+
+EventCallback Node::EventSink(const std::string& topic,
+                              std::shared_ptr<EndpointCounters> counters) {
+  // Runs on a backend thread: hand the event to the executor, which updates the counters and
+  // logs on the node's thread.
+  return [this, topic, counters](const EndpointEvent& event) {
+    executor_->Post([this, topic, counters, event] {
+      switch (event.kind) {
+        case EndpointEvent::Kind::kMatched:
+          counters->matched = event.count;
+          break;
+        case EndpointEvent::Kind::kIncompatibleQos:
+          counters->incompatible_qos = event.count;
+          counters->last_incompatible_policy = event.policy;
+          logger_.Warn("{}: a remote endpoint has incompatible QoS (policy {}); not matched", topic,
+                       event.policy);
+          break;
+        case EndpointEvent::Kind::kDeadlineMissed:
+          counters->deadline_missed = event.count;
+          logger_.Warn("{}: deadline missed ({} in total)", topic, event.count);
+          break;
+        case EndpointEvent::Kind::kLivelinessChanged:
+          counters->alive_writers = event.count;
+          break;
+        case EndpointEvent::Kind::kSampleLost:
+          counters->samples_lost = event.count;
+          break;
+      }
+    });
+  };
+}
+
+Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription,
+                    const std::string& topic, const QosSpec& spec) {
+  QosProfile qos;
+  if (Status s = Prepare(topic, spec, &subscription->topic_, &qos); !s.ok()) return s;
+  std::weak_ptr<Waitable> weak = subscription;
+  auto reader = participant_->CreateReader(
+      DdsName(subscription->topic_), subscription->type_, qos,
+      [this, weak] { executor_->Notify(weak); },
+      EventSink(subscription->topic_, subscription->counters_));
+  if (!reader.ok()) return reader.status();
+  subscription->reader_ = std::move(reader).value();
+  return Status();
+}
+
+Result<std::shared_ptr<Subscription<SerializedSample>>> Node::CreateSerializedSubscription(
+    const std::string& topic, const TypeSupport& type, const QosSpec& qos,
+    Subscription<SerializedSample>::Callback callback) {
+  raw_types_.push_back(MakeSerializedTypeSupport(type.dds_name, type.ros_name, type.is_keyed));
+  auto subscription = std::make_shared<Subscription<SerializedSample>>("", raw_types_.back(),
+                                                                       std::move(callback));
+  if (Status s = Attach(subscription, topic, qos); !s.ok()) return s;
+  return subscription;
+}
+
+std::shared_ptr<Timer> Node::CreateTimer(std::chrono::nanoseconds period,
+                                         std::function<void()> callback) {
+  std::shared_ptr<Timer> timer(new Timer(period, std::move(callback), NowNs() + period.count()));
+  timers_.push_back(timer);
+  executor_->Post([] {});  // wake the executor so it learns the new deadline
+  return timer;
+}
+
+std::chrono::steady_clock::time_point Node::RunDueTimers() {
+  auto next = std::chrono::steady_clock::time_point::max();
+  const int64_t now_ns = NowNs();
+  for (auto it = timers_.begin(); it != timers_.end();) {
+    auto timer = it->lock();
+    if (!timer || timer->cancelled_) {
+      it = timers_.erase(it);
+      continue;
+    }
+    if (options_.use_sim_time && now_ns == 0) {  // no /clock yet: sim time has not started
+      ++it;
+      continue;
+    }
+    if (timer->next_ns_ <= now_ns) {
+      timer->callback_();
+      // Skip missed periods instead of firing in a burst after a stall.
+      const int64_t period = timer->period_.count();
+      timer->next_ns_ += period * ((now_ns - timer->next_ns_) / period + 1);
+    }
+    if (!options_.use_sim_time) {
+      next = std::min(next, std::chrono::steady_clock::now() +
+                                std::chrono::nanoseconds(timer->next_ns_ - NowNs()));
+    }
+    ++it;
+  }
+  return next;
+}
+
+}  // namespace saviour::dds
