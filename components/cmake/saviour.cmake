@@ -42,10 +42,12 @@ function(saviour_test name)
   target_compile_options(${name} PRIVATE ${SAVIOUR_WARNINGS})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   include(GoogleTest)
-  gtest_discover_tests(${name}
-    PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS "${ARG_LABELS}"
-    ENVIRONMENT "SAVIOUR_BIN_DIR=${CMAKE_BINARY_DIR}/bin;SAVIOUR_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
-    DISCOVERY_TIMEOUT 30)
+  set(properties TIMEOUT ${ARG_TIMEOUT}
+      ENVIRONMENT "SAVIOUR_BIN_DIR=${CMAKE_BINARY_DIR}/bin;SAVIOUR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  if(ARG_LABELS)
+    list(APPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  gtest_discover_tests(${name} PROPERTIES ${properties} DISCOVERY_TIMEOUT 30)
 endfunction()
 
 # saviour_benchmark(NAME SRCS ... [DEPS ...]): a Google Benchmark program in build/bin.

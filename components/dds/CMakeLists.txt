@@ -38,7 +38,6 @@ saviour_library(saviour_dds_registry
   SRCS src/type_registry.cc
   PUBLIC_DEPS saviour_dds saviour_msgs_registry)
 
-if(FALSE)
 saviour_test(dds_unit_test
   SRCS
     src/names_test.cc
@@ -47,6 +46,5 @@ saviour_test(dds_unit_test
     src/reflection_test.cc
     src/node_fake_test.cc
   DEPS saviour_dds_registry)
-endif()
 
 add_subdirectory(tools)

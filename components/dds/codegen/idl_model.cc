@@ -166,10 +166,11 @@ class Parser {
     if (t.kind != Token::Kind::kEnd) ++index_;
     return t;
   }
-  void Fail(const std::string& reason) {
+  void Fail(const std::string& reason) { FailAt(Peek().line, reason); }
+  void FailAt(int line, const std::string& reason) {
     if (!ok_) return;
     ok_ = false;
-    error_ = std::to_string(Peek().line) + ": " + reason;
+    error_ = std::to_string(line) + ": " + reason;
     index_ = tokens_.size() - 1;
   }
   void Expect(const std::string& text) {
@@ -256,6 +257,7 @@ class Parser {
     }
     if (doc.empty()) doc = Peek().leading_comment;
     s.doc = doc;
+    const int line = Peek().line;
     Expect("struct");
     const std::string name = Ident("struct name");
     s.scoped_name = scope + "::" + name;
@@ -289,8 +291,8 @@ class Parser {
     }
     Expect("}");
     Expect(";");
-    if (s.members.empty()) Fail("struct " + name + " has no members (not valid in IDL 4)");
-    if (!s.is_final) Fail("struct " + name + " must be @final for Fast DDS/Cyclone interop");
+    if (s.members.empty()) FailAt(line, "struct " + name + " has no members (not valid in IDL 4)");
+    if (!s.is_final) FailAt(line, "struct " + name + " must be @final for Fast DDS/Cyclone interop");
     return s;
   }
 
