@@ -1,0 +1,11 @@
+# Integration tests: real processes on real DDS, each test in its own domain ids.
+add_library(saviour_test_support STATIC support/subprocess.cc)
+target_include_directories(saviour_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+
+saviour_executable(dds_peer SRCS dds/dds_peer_main.cc DEPS saviour_dds CLI11::CLI11
+                   nlohmann_json::nlohmann_json)
+set_target_properties(dds_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+
+saviour_test(dds_multiprocess_test SRCS dds/dds_multiprocess_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 90)
+add_dependencies(dds_multiprocess_test dds_peer saviour)

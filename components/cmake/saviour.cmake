@@ -42,8 +42,11 @@ function(saviour_test name)
   target_compile_options(${name} PRIVATE ${SAVIOUR_WARNINGS})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
   include(GoogleTest)
-  set(properties TIMEOUT ${ARG_TIMEOUT}
-      ENVIRONMENT "SAVIOUR_BIN_DIR=${CMAKE_BINARY_DIR}/bin;SAVIOUR_SOURCE_DIR=${CMAKE_SOURCE_DIR}")
+  # Integration tests find the programs under test and the source tree through these.
+  target_compile_definitions(${name} PRIVATE SAVIOUR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                             SAVIOUR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests"
+                             SAVIOUR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  set(properties TIMEOUT ${ARG_TIMEOUT})
   if(ARG_LABELS)
     list(APPEND properties LABELS "${ARG_LABELS}")
   endif()

@@ -56,9 +56,10 @@ class TypeAdapter : public fdds::TopicDataType {
   // RTPS key hash: the big-endian key, zero-padded to 16 bytes, or its MD5 when the key's
   // maximum size exceeds 16 bytes (DDSI-RTPS 2.3, 9.6.3.8).
   bool getKey(void* data, fdds::InstanceHandle_t* handle, bool force_md5) override {
-    if (!type_.is_keyed || type_.serialize_key == nullptr) return false;
+    if (!type_.is_keyed || !type_.serialize_key) return false;
     std::vector<uint8_t> key(std::max<size_t>(type_.max_key_size, 16), 0);
-    size_t length = type_.serialize_key(data, key.data(), key.size());
+    const size_t length = type_.serialize_key(data, key.data(), key.size());
+    if (length == 0) return false;
     if (force_md5 || type_.max_key_size > 16) {
       ::MD5 md5;
       md5.init();
@@ -95,6 +96,8 @@ std::string PolicyName(fdds::QosPolicyId_t id) {
   }
 }
 
+constexpr int32_t kMaxInstances = 4096;
+
 template <class Qos>
 void ApplyCommon(const QosProfile& profile, Qos* qos) {
   qos->reliability().kind = profile.reliability == QosProfile::Reliability::kReliable
@@ -111,7 +114,9 @@ void ApplyCommon(const QosProfile& profile, Qos* qos) {
   }
   // Fast DDS defaults to 10 instances and 5000 samples: far too few for a fleet's keyed
   // topics. Unlimited, except keep_all, which is bounded by the profile's max_samples.
-  qos->resource_limits().max_instances = fdds::LENGTH_UNLIMITED;
+  // LENGTH_UNLIMITED instances makes Fast DDS 2.9 refuse every keyed write; a large bound
+  // behaves as unlimited for any fleet Saviour runs.
+  qos->resource_limits().max_instances = kMaxInstances;
   qos->resource_limits().max_samples_per_instance = fdds::LENGTH_UNLIMITED;
   qos->resource_limits().max_samples =
       profile.max_samples > 0 ? profile.max_samples : fdds::LENGTH_UNLIMITED;

@@ -237,7 +237,7 @@ Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription,
 Result<std::shared_ptr<Subscription<SerializedSample>>> Node::CreateSerializedSubscription(
     const std::string& topic, const TypeSupport& type, const QosSpec& qos,
     Subscription<SerializedSample>::Callback callback) {
-  raw_types_.push_back(MakeSerializedTypeSupport(type.dds_name, type.ros_name, type.is_keyed));
+  raw_types_.push_back(MakeSerializedTypeSupport(type));
   auto subscription = std::make_shared<Subscription<SerializedSample>>("", raw_types_.back(),
                                                                        std::move(callback));
   if (Status s = Attach(subscription, topic, qos); !s.ok()) return s;

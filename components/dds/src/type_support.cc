@@ -1,15 +1,31 @@
 #include "saviour/dds/type_support.h"
 
 #include <cstring>
+#include <memory>
 
 namespace saviour::dds {
 
-TypeSupport MakeSerializedTypeSupport(const std::string& dds_name, const std::string& ros_name,
-                                      bool is_keyed) {
+TypeSupport MakeSerializedTypeSupport(const TypeSupport& typed) {
+  TypeSupport s = MakeSerializedTypeSupport(typed.dds_name);
+  s.ros_name = typed.ros_name;
+  s.is_keyed = typed.is_keyed;
+  s.max_key_size = typed.max_key_size;
+  if (typed.is_keyed) {
+    const TypeSupport* source = &typed;
+    s.serialize_key = [source](const void* sample, uint8_t* buffer, size_t capacity) -> size_t {
+      const auto& bytes = static_cast<const SerializedSample*>(sample)->bytes;
+      std::unique_ptr<void, void (*)(void*)> value(source->create(), source->destroy);
+      if (!source->deserialize(bytes.data(), bytes.size(), value.get())) return 0;
+      return source->serialize_key(value.get(), buffer, capacity);
+    };
+  }
+  return s;
+}
+
+TypeSupport MakeSerializedTypeSupport(const std::string& dds_name) {
   TypeSupport s;
   s.dds_name = dds_name;
-  s.ros_name = ros_name;
-  s.is_keyed = is_keyed;
+  s.is_keyed = false;
   s.typical_max_size = 64 * 1024;
   s.max_key_size = 0;
   s.create = []() -> void* { return new SerializedSample(); };

@@ -304,9 +304,9 @@ int TopicHz(const HzOptions& options) {
     return 1;
   }
   auto entry = dds::FindType(*info.types.begin());
-  const dds::TypeSupport raw = dds::MakeSerializedTypeSupport(
-      *info.types.begin(), entry.ok() ? entry.value()->support->ros_name : "",
-      entry.ok() && entry.value()->support->is_keyed);
+  // Known types key correctly; an unknown one can only match unkeyed publishers.
+  const dds::TypeSupport raw = entry.ok() ? *entry.value()->support
+                                          : dds::MakeSerializedTypeSupport(*info.types.begin());
   dds::QosProfile qos;
   qos.name = "hz";
   qos.reliability = info.any_reliable_writer ? dds::QosProfile::Reliability::kReliable

@@ -203,7 +203,8 @@ class Node {
     return subscription;
   }
 
-  // A subscription that keeps payloads serialised (for recorders and generic tools).
+  // A subscription that keeps payloads serialised (for recorders and generic tools); `type`
+  // (typed, or from MakeSerializedTypeSupport(dds_name)) must outlive the node.
   Result<std::shared_ptr<Subscription<SerializedSample>>> CreateSerializedSubscription(
       const std::string& topic, const TypeSupport& type, const QosSpec& qos,
       Subscription<SerializedSample>::Callback callback);

@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -29,8 +30,9 @@ struct TypeSupport {
   size_t (*serialize)(const void* sample, uint8_t* buffer, size_t capacity) = nullptr;
   // Reads a serialised payload into sample; false if it is malformed or truncated.
   bool (*deserialize)(const uint8_t* data, size_t size, void* sample) = nullptr;
-  // Writes the big-endian CDR of the @key fields; returns bytes written (keyed types only).
-  size_t (*serialize_key)(const void* sample, uint8_t* buffer, size_t capacity) = nullptr;
+  // Writes the big-endian CDR of the @key fields; returns bytes written, 0 on failure (keyed
+  // types only). A std::function so serialised samples can key through their typed support.
+  std::function<size_t(const void* sample, uint8_t* buffer, size_t capacity)> serialize_key;
 };
 
 // A sample whose payload is kept serialised: what recorders and generic tools read.
@@ -38,10 +40,11 @@ struct SerializedSample {
   std::vector<uint8_t> bytes;  // the RTPS payload, encapsulation header included
 };
 
-// Support for SerializedSample under the given wire type name. Keyed raw types can be read
-// (the writer supplies the key hash) but not written.
-TypeSupport MakeSerializedTypeSupport(const std::string& dds_name, const std::string& ros_name,
-                                      bool is_keyed);
+// Support for SerializedSample under the wire name of `typed`; keys are computed by
+// deserialising through `typed`, which must outlive the result.
+TypeSupport MakeSerializedTypeSupport(const TypeSupport& typed);
+// Support for SerializedSample of a type this process does not know: unkeyed only.
+TypeSupport MakeSerializedTypeSupport(const std::string& dds_name);
 
 }  // namespace saviour::dds
 

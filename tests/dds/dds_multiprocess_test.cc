@@ -1,0 +1,201 @@
+// Real Fast DDS between separate processes: every test counts samples, never just "matched".
+// Each test uses its own domain so CTest can run them in parallel.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "subprocess.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using saviour::testing::RunProcess;
+using saviour::testing::Subprocess;
+
+const std::string kPeer = std::string(SAVIOUR_TEST_BIN_DIR) + "/dds_peer";
+const std::string kSaviour = std::string(SAVIOUR_BIN_DIR) + "/saviour";
+
+std::vector<std::string> Args(std::initializer_list<std::string> list) { return list; }
+
+nlohmann::json LastJsonLine(const std::string& out) {
+  const size_t start = out.rfind("\n{");
+  const std::string line = out.substr(start == std::string::npos ? out.find('{') : start + 1);
+  return nlohmann::json::parse(line.substr(0, line.find('\n')));
+}
+
+TEST(DdsMultiprocessTest, KeyedInstancesPerRobotArriveInOrder) {
+  Subprocess sub(Args({kPeer, "sub", "--qos", "events", "--expect", "30", "--timeout", "20",
+                       "--domain", "21"}));
+  ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s)) << sub.err();
+  auto pub = RunProcess(Args({kPeer, "pub", "--qos", "events", "--robots", "robot1,robot2,robot3",
+                       "--count", "10", "--domain", "21"}),
+                 30s);
+  ASSERT_EQ(pub.exit_code, 0) << pub.err;
+  ASSERT_EQ(sub.Wait(30s), 0) << sub.err();
+  auto summary = LastJsonLine(sub.out());
+  EXPECT_EQ(summary["received"], 30);
+  EXPECT_TRUE(summary["in_order"]);
+  for (const char* robot : {"robot1", "robot2", "robot3"}) {
+    EXPECT_EQ(summary["robots"][robot]["count"], 10) << robot;
+  }
+}
+
+TEST(DdsMultiprocessTest, TransientLocalLateJoinerGetsLastStateOfEachRobot) {
+  Subprocess pub(Args({kPeer, "pub", "--qos", "state", "--robots", "robot1,robot2", "--count",
+                       "5", "--linger", "30", "--domain", "22"}));
+  ASSERT_TRUE(pub.WaitForOutput("published 10", 15s)) << pub.err();
+  // Joins after everything was published.
+  auto sub = RunProcess(Args({kPeer, "sub", "--qos", "state", "--expect", "2", "--settle", "1",
+                       "--timeout", "15", "--domain", "22"}),
+                 30s);
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  auto summary = LastJsonLine(sub.out);
+  EXPECT_EQ(summary["received"], 2);  // depth 1 per instance
+  EXPECT_NEAR(summary["robots"]["robot1"]["last_battery"].get<double>(), 0.96, 1e-6);
+  EXPECT_NEAR(summary["robots"]["robot2"]["last_battery"].get<double>(), 0.96, 1e-6);
+}
+
+TEST(DdsMultiprocessTest, ReliableDeliversEverySampleInOrder) {
+  Subprocess sub(Args({kPeer, "sub", "--qos", "events", "--expect", "2000", "--timeout", "30",
+                       "--domain", "23"}));
+  ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
+  auto pub = RunProcess(Args({kPeer, "pub", "--qos", "events", "--count", "2000", "--domain", "23"}), 60s);
+  ASSERT_EQ(pub.exit_code, 0) << pub.err;
+  ASSERT_EQ(sub.Wait(40s), 0) << sub.err();
+  auto summary = LastJsonLine(sub.out());
+  EXPECT_EQ(summary["received"], 2000);
+  EXPECT_TRUE(summary["in_order"]);
+}
+
+TEST(DdsMultiprocessTest, BestEffortReaderOfReliableWriterReceives) {
+  Subprocess sub(Args({kPeer, "sub", "--qos", "sensor_data", "--expect", "20", "--timeout", "20",
+                       "--domain", "24"}));
+  ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
+  auto pub = RunProcess(Args({kPeer, "pub", "--qos", "default", "--count", "20", "--rate", "100",
+                       "--domain", "24"}),
+                 30s);
+  ASSERT_EQ(pub.exit_code, 0) << pub.err;
+  ASSERT_EQ(sub.Wait(30s), 0);
+  auto summary = LastJsonLine(sub.out());
+  EXPECT_EQ(summary["incompatible_qos"], 0);
+  EXPECT_GT(summary["received"].get<int>(), 0);  // best effort: no promise of all 20
+  EXPECT_TRUE(summary["in_order"]);
+}
+
+TEST(DdsMultiprocessTest, ReliableReaderOfBestEffortWriterIsReportedIncompatible) {
+  Subprocess pub(Args({kPeer, "pub", "--qos", "sensor_data", "--count", "50", "--rate", "10",
+                       "--linger", "10", "--domain", "25"}));
+  auto sub = RunProcess(Args({kPeer, "sub", "--qos", "events", "--expect", "1", "--timeout", "4",
+                       "--domain", "25"}),
+                 20s);
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  auto summary = LastJsonLine(sub.out);
+  EXPECT_EQ(summary["received"], 0);
+  EXPECT_GE(summary["incompatible_qos"].get<int>(), 1);
+  EXPECT_EQ(summary["policy"], "RELIABILITY");
+  EXPECT_NE(sub.err.find("incompatible QoS (policy RELIABILITY)"), std::string::npos) << sub.err;
+}
+
+TEST(DdsMultiprocessTest, TransientLocalReaderOfVolatileWriterIsReportedIncompatible) {
+  Subprocess pub(Args({kPeer, "pub", "--qos", "command", "--count", "5", "--linger", "10",
+                       "--domain", "26"}));
+  auto sub = RunProcess(Args({kPeer, "sub", "--qos", "state", "--expect", "1", "--timeout", "4",
+                       "--domain", "26"}),
+                 20s);
+  auto summary = LastJsonLine(sub.out);
+  EXPECT_EQ(summary["received"], 0);
+  EXPECT_EQ(summary["policy"], "DURABILITY");
+}
+
+TEST(DdsMultiprocessTest, LargeImageSamplesArriveIntact) {
+  Subprocess sub(Args({kPeer, "sub", "--kind", "image", "--topic", "/robot1/image", "--qos",
+                       "events", "--expect", "10", "--timeout", "30", "--domain", "27"}));
+  ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
+  auto pub = RunProcess(Args({kPeer, "pub", "--kind", "image", "--topic", "/robot1/image", "--qos",
+                       "events", "--count", "10", "--domain", "27"}),
+                 40s);
+  ASSERT_EQ(pub.exit_code, 0) << pub.err;
+  ASSERT_EQ(sub.Wait(40s), 0);
+  auto summary = LastJsonLine(sub.out());
+  EXPECT_EQ(summary["received"], 10);
+  EXPECT_TRUE(summary["images_intact"]);
+}
+
+TEST(DdsMultiprocessTest, BadQosFileIsRejectedWithAPreciseMessage) {
+  const std::string path = "/tmp/saviour_bad_qos_" + std::to_string(getpid()) + ".yaml";
+  std::ofstream(path) << "profiles:\n  fast:\n    reliability: reliable\n    depth: lots\n";
+  auto r = RunProcess(Args({kPeer, "pub", "--qos", "fast", "--qos-file", path, "--domain", "28"}), 20s);
+  std::remove(path.c_str());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(path + ":4: profile 'fast': key 'depth': expected a positive integer, "
+                              "got 'lots'"),
+            std::string::npos)
+      << r.err;
+}
+
+TEST(DdsMultiprocessTest, UnknownProfileIsRejected) {
+  auto r = RunProcess(Args({kPeer, "pub", "--qos", "warp_speed", "--domain", "28"}), 20s);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown QoS profile 'warp_speed'"), std::string::npos) << r.err;
+}
+
+// The acceptance line of the foundation issue: echo prints a real sample from another process.
+TEST(TopicToolsTest, EchoPrintsAScanPublishedByAnotherProcess) {
+  Subprocess pub(Args({kSaviour, "topic", "pub", "/robot1/scan", "sensor_msgs/msg/LaserScan",
+                       "{header: {frame_id: robot1/laser}, angle_min: -1.5, range_max: 20.0, "
+                       "ranges: [1.25, 2.5, 20.0]}",
+                       "--qos", "sensor_data", "--rate", "10", "--domain", "7"}));
+  auto echo = RunProcess(Args({kSaviour, "topic", "echo", "/robot1/scan", "--domain", "7", "--count",
+                        "1", "--json", "--timeout", "20"}),
+                  30s);
+  ASSERT_EQ(echo.exit_code, 0) << echo.err;
+  auto sample = nlohmann::json::parse(echo.out.substr(0, echo.out.find('\n')));
+  EXPECT_EQ(sample["header"]["frame_id"], "robot1/laser");
+  EXPECT_EQ(sample["angle_min"], -1.5);
+  EXPECT_EQ(sample["ranges"], nlohmann::json::parse("[1.25, 2.5, 20.0]"));
+}
+
+TEST(TopicToolsTest, EchoGetsTransientLocalStateAndListShowsTypes) {
+  Subprocess pub(Args({kPeer, "pub", "--qos", "state", "--topic", "/robot7/status", "--robots",
+                       "robot7", "--count", "3", "--linger", "30", "--domain", "29"}));
+  ASSERT_TRUE(pub.WaitForOutput("published 3", 15s));
+  auto list = RunProcess(Args({kSaviour, "topic", "list", "-t", "--domain", "29"}), 20s);
+  EXPECT_NE(list.out.find("/robot7/status [saviour_msgs/msg/RobotStatus]"), std::string::npos)
+      << list.out;
+  auto echo = RunProcess(Args({kSaviour, "topic", "echo", "/robot7/status", "--domain", "29", "--count",
+                        "1", "--timeout", "20"}),
+                  30s);
+  ASSERT_EQ(echo.exit_code, 0) << echo.err;
+  EXPECT_NE(echo.out.find("robot_id: 'robot7'"), std::string::npos) << echo.out;
+  EXPECT_NE(echo.out.find("last_command_id: 2"), std::string::npos) << echo.out;
+}
+
+TEST(TopicToolsTest, HzMeasuresTheRate) {
+  Subprocess pub(Args({kSaviour, "topic", "pub", "/hz_test", "std_msgs/msg/Header", "{}", "--rate",
+                       "20", "--domain", "30"}));
+  auto hz = RunProcess(Args({kSaviour, "topic", "hz", "/hz_test", "--domain", "30", "--reports", "3",
+                      "--timeout", "20"}),
+                40s);
+  ASSERT_EQ(hz.exit_code, 0) << hz.err;
+  const size_t at = hz.out.rfind("average rate: ");
+  ASSERT_NE(at, std::string::npos) << hz.out;
+  const double rate = std::stod(hz.out.substr(at + 14));
+  EXPECT_GT(rate, 5.0);  // a loose bound: tests do not assert timing
+  EXPECT_LT(rate, 60.0);
+}
+
+TEST(TopicToolsTest, PubRejectsBadYamlAndUnknownTypes) {
+  auto r = RunProcess(Args({kSaviour, "topic", "pub", "/x", "geometry_msgs/msg/Twist",
+                     "{linear: {x: fast}}", "--count", "1"}),
+               20s);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("field 'linear.x': expected a number, got 'fast'"), std::string::npos)
+      << r.err;
+  r = RunProcess(Args({kSaviour, "topic", "pub", "/x", "Twist", "{}", "--count", "1"}), 20s);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("did you mean geometry_msgs/msg/Twist"), std::string::npos) << r.err;
+}
+
+}  // namespace
