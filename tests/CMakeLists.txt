@@ -9,3 +9,14 @@ set_target_properties(dds_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINAR
 saviour_test(dds_multiprocess_test SRCS dds/dds_multiprocess_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 90)
 add_dependencies(dds_multiprocess_test dds_peer saviour)
+
+# ROS 2 wire compatibility, judged by an independent decoder (npm, installed by scripts/setup).
+saviour_executable(wire_fixture SRCS wire/wire_fixture_main.cc DEPS saviour_dds
+                   nlohmann_json::nlohmann_json)
+set_target_properties(wire_fixture PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+find_program(NODE node REQUIRED)
+add_test(NAME WireTest.Ros2StandardTypesDecodeWithFoxgloveReader
+         COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/wire/check_ros2_wire.mjs
+                 ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests 41
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/wire)
+set_tests_properties(WireTest.Ros2StandardTypesDecodeWithFoxgloveReader PROPERTIES TIMEOUT 180)

@@ -88,6 +88,12 @@ std::string EmitHeader(const std::vector<File>& files) {
     }
   }
   h << "\n}  // namespace saviour::dds\n";
+  // X(type) for every generated type: for code that must touch all of them (tests, backends).
+  h << "\n#define SAVIOUR_FOR_EACH_MESSAGE_TYPE(X)";
+  for (const File& f : files) {
+    for (const Struct& s : f.structs) h << " \\\n  X(::" << s.scoped_name << ")";
+  }
+  h << "\n";
   return h.str();
 }
 
