@@ -48,3 +48,13 @@ saviour_test(dds_unit_test
   DEPS saviour_dds_registry)
 
 add_subdirectory(tools)
+
+# Latency/throughput of the layer against plain Fast DDS (docs/PERFORMANCE.md).
+if(SAVIOUR_BUILD_BENCHMARKS)
+  saviour_executable(dds_bench_echo SRCS bench/dds_bench_echo_main.cc
+                     DEPS saviour_dds saviour_msgs_fastdds_pubsub)
+  saviour_benchmark(dds_benchmark SRCS bench/dds_benchmark.cc
+                    DEPS saviour_dds saviour_msgs_fastdds_pubsub saviour_test_support)
+  target_include_directories(dds_benchmark PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  add_dependencies(dds_benchmark dds_bench_echo)
+endif()

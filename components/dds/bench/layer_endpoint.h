@@ -1,0 +1,69 @@
+// The Saviour-layer counterpart of PlainEndpoint: a Node with a Publisher and a Subscription,
+// callbacks on an executor thread, the same QoS as the plain baseline.
+#ifndef SAVIOUR_DDS_BENCH_LAYER_ENDPOINT_H_
+#define SAVIOUR_DDS_BENCH_LAYER_ENDPOINT_H_
+
+#include <unistd.h>
+
+#include <thread>
+
+#include "saviour/dds/node.h"
+
+namespace saviour::bench {
+
+inline dds::QosProfile BenchProfile() {
+  dds::QosProfile qos;
+  qos.name = "bench";
+  qos.reliability = dds::QosProfile::Reliability::kReliable;
+  qos.durability = dds::QosProfile::Durability::kVolatile;
+  qos.history = dds::QosProfile::History::kKeepAll;
+  qos.max_samples = 256;
+  return qos;
+}
+
+template <class Msg>
+class LayerEndpoint {
+ public:
+  LayerEndpoint(int domain, const std::string& out_topic, const std::string& in_topic,
+                std::function<void(Msg&)> on_sample, const std::string& backend = "fastdds") {
+    dds::NodeOptions options;
+    options.name = "bench_" + std::to_string(getpid());
+    options.domain_id = domain;
+    options.backend = backend;
+    node_ = std::move(dds::Node::Create(options)).value();
+    publisher_ = node_->CreatePublisher<Msg>(out_topic, BenchProfile()).value();
+    subscription_ = node_->template CreateSubscription<Msg>(
+                             in_topic, BenchProfile(),
+                             [on_sample](const Msg& m, const dds::SampleInfo&) {
+                               on_sample(const_cast<Msg&>(m));
+                             })
+                        .value();
+    spinner_ = std::thread([this] {
+      node_->executor().SpinUntil([this] { return stop_.load(); }, std::chrono::hours(24));
+    });
+  }
+  ~LayerEndpoint() {
+    stop_ = true;
+    node_->executor().Stop();
+    spinner_.join();
+  }
+
+  void Write(const Msg& msg) {
+    while (!publisher_->Publish(msg).ok()) {
+    }
+  }
+  int Matched() {
+    return std::min(publisher_->MatchedSubscriptions(), subscription_->MatchedPublications());
+  }
+
+ private:
+  std::unique_ptr<dds::Node> node_;
+  std::shared_ptr<dds::Publisher<Msg>> publisher_;
+  std::shared_ptr<dds::Subscription<Msg>> subscription_;
+  std::atomic<bool> stop_{false};
+  std::thread spinner_;
+};
+
+}  // namespace saviour::bench
+
+#endif  // SAVIOUR_DDS_BENCH_LAYER_ENDPOINT_H_
