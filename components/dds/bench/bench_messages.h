@@ -14,10 +14,14 @@ namespace saviour::bench {
 enum class Case { k64B = 0, kScan720 = 1, k64KiB = 2, kRgb320x240 = 3 };
 inline const char* CaseName(Case c) {
   switch (c) {
-    case Case::k64B: return "64B";
-    case Case::kScan720: return "scan720";
-    case Case::k64KiB: return "64KiB";
-    case Case::kRgb320x240: return "rgb320x240";
+    case Case::k64B:
+      return "64B";
+    case Case::kScan720:
+      return "scan720";
+    case Case::k64KiB:
+      return "64KiB";
+    case Case::kRgb320x240:
+      return "rgb320x240";
   }
   return "?";
 }

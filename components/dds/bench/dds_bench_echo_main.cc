@@ -2,7 +2,8 @@
 // samples and answers a "last" with the burst's count, through the Saviour layer or plain
 // Fast DDS (the same code path the benchmark's near side uses).
 //
-//   dds_bench_echo layer|plain CASE DOMAIN     (CASE: 0=64B 1=scan720 2=64KiB 3=rgb320x240)
+//   dds_bench_echo plain|layer|layer-inline CASE DOMAIN     (CASE: 0=64B 1=scan720 2=64KiB
+//   3=rgb320x240)
 
 #include <cstdlib>
 #include <iostream>
@@ -53,7 +54,7 @@ int Run(const std::string& impl, int domain) {
   }
   return Echo<Layer, Msg>([domain, impl](std::function<void(Msg&)> cb) {
     return std::make_unique<Layer>(domain, "/bench/pong", "/bench/ping", std::move(cb),
-                                   impl == "layer" ? "fastdds" : impl);
+                                   impl == "layer-inline");
   });
 }
 
@@ -61,7 +62,7 @@ int Run(const std::string& impl, int domain) {
 
 int main(int argc, char** argv) {
   if (argc != 4) {
-    std::cerr << "usage: dds_bench_echo layer|plain CASE DOMAIN\n";
+    std::cerr << "usage: dds_bench_echo plain|layer|layer-inline CASE DOMAIN\n";
     return 2;
   }
   const std::string impl = argv[1];
@@ -69,7 +70,7 @@ int main(int argc, char** argv) {
   const int domain = std::atoi(argv[3]);
   if (saviour::bench::IsScan(c)) {
     return Run<sensor_msgs::msg::LaserScan, sensor_msgs::msg::dds_::LaserScan_PubSubType>(impl,
-                                                                                         domain);
+                                                                                          domain);
   }
   return Run<sensor_msgs::msg::Image, sensor_msgs::msg::dds_::Image_PubSubType>(impl, domain);
 }

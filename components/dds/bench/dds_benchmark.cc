@@ -1,5 +1,6 @@
 // dds_benchmark: one-way latency and throughput between two processes, through the Saviour
-// layer and through plain Fast DDS code, on the same messages, side by side in one run.
+// layer (callbacks on the executor thread, and on the receive thread) and through plain Fast
+// DDS code, on the same messages, side by side in one run.
 //
 //   build/bin/dds_benchmark [--benchmark_filter=...] [--benchmark_format=json]
 //
@@ -70,16 +71,17 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 template <class Endpoint, class Msg>
-void RunBench(benchmark::State& state, const std::string& impl, Case c, int domain,
-              bool throughput, std::function<std::unique_ptr<Endpoint>(std::function<void(Msg&)>)> make) {
-  testing::Subprocess echo({g_echo_path, impl, std::to_string(static_cast<int>(c)),
-                            std::to_string(domain)});
+void RunBench(benchmark::State& state, const std::string& impl, Case c, int domain, bool throughput,
+              std::function<std::unique_ptr<Endpoint>(std::function<void(Msg&)>)> make) {
+  testing::Subprocess echo(
+      {g_echo_path, impl, std::to_string(static_cast<int>(c)), std::to_string(domain)});
   if (!echo.WaitForOutput("ready", std::chrono::seconds(10))) {
     state.SkipWithError(("echo did not start: " + echo.err()).c_str());
     return;
   }
   PongBox box;
-  auto endpoint = make([&box](Msg& m) { box.Put(m.header().stamp().sec(), m.header().stamp().nanosec()); });
+  auto endpoint =
+      make([&box](Msg& m) { box.Put(m.header().stamp().sec(), m.header().stamp().nanosec()); });
   const auto start = Clock::now();
   while (endpoint->Matched() < 1 && Clock::now() - start < std::chrono::seconds(10)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -101,7 +103,10 @@ void RunBench(benchmark::State& state, const std::string& impl, Case c, int doma
     }
   }
   std::vector<double> one_way_us;
-  const int burst = c == Case::k64B ? 5000 : c == Case::kScan720 ? 2000 : c == Case::k64KiB ? 300 : 100;
+  const int burst = c == Case::k64B       ? 5000
+                    : c == Case::kScan720 ? 2000
+                    : c == Case::k64KiB   ? 300
+                                          : 100;
   int64_t delivered = 0, lost = 0;
   double total_s = 0;
   for (auto _ : state) {
@@ -147,27 +152,40 @@ void RunBench(benchmark::State& state, const std::string& impl, Case c, int doma
   }
 }
 
+// Each run gets fresh domains, so endpoints of a previous repetition are never matched.
+int NextDomain() {
+  static int next = 60;
+  if (next > 200) next = 60;
+  return next++;
+}
+
 template <class Msg, class PubSubType>
-void Register(Case c, int* domain) {
+void Register(Case c) {
   using Plain = PlainEndpoint<Msg, PubSubType>;
   using Layer = LayerEndpoint<Msg>;
   const int latency_iterations = c == Case::kRgb320x240 ? 300 : c == Case::k64KiB ? 500 : 2000;
   for (bool throughput : {false, true}) {
-    for (const std::string impl : {"plain", "layer"}) {
-      const int d = (*domain)++;
-      const std::string name = std::string(throughput ? "Throughput/" : "Latency/") + CaseName(c) + "/" + impl;
+    for (const std::string impl : {"plain", "layer", "layer-inline"}) {
+      const std::string name =
+          std::string(throughput ? "Throughput/" : "Latency/") + CaseName(c) + "/" + impl;
       auto* b = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
+        const int d = NextDomain();
         if (impl == "plain") {
           RunBench<Plain, Msg>(state, impl, c, d, throughput, [d](std::function<void(Msg&)> cb) {
             return std::make_unique<Plain>(d, "rt/bench/ping", "rt/bench/pong", std::move(cb));
           });
         } else {
-          RunBench<Layer, Msg>(state, impl, c, d, throughput, [d](std::function<void(Msg&)> cb) {
-            return std::make_unique<Layer>(d, "/bench/ping", "/bench/pong", std::move(cb));
-          });
+          const bool on_receive_thread = impl == "layer-inline";
+          RunBench<Layer, Msg>(state, impl, c, d, throughput,
+                               [d, on_receive_thread](std::function<void(Msg&)> cb) {
+                                 return std::make_unique<Layer>(d, "/bench/ping", "/bench/pong",
+                                                                std::move(cb), on_receive_thread);
+                               });
         }
       });
-      b->UseManualTime()->Unit(benchmark::kMicrosecond)->Iterations(throughput ? 5 : latency_iterations);
+      b->UseManualTime()
+          ->Unit(benchmark::kMicrosecond)
+          ->Iterations(throughput ? 5 : latency_iterations);
     }
   }
 }
@@ -179,11 +197,11 @@ int main(int argc, char** argv) {
   using namespace saviour::bench;
   std::string self(argv[0]);
   g_echo_path = self.substr(0, self.rfind('/') + 1) + "dds_bench_echo";
-  int domain = 60;
-  Register<sensor_msgs::msg::Image, sensor_msgs::msg::dds_::Image_PubSubType>(Case::k64B, &domain);
-  Register<sensor_msgs::msg::LaserScan, sensor_msgs::msg::dds_::LaserScan_PubSubType>(Case::kScan720, &domain);
-  Register<sensor_msgs::msg::Image, sensor_msgs::msg::dds_::Image_PubSubType>(Case::k64KiB, &domain);
-  Register<sensor_msgs::msg::Image, sensor_msgs::msg::dds_::Image_PubSubType>(Case::kRgb320x240, &domain);
+  Register<sensor_msgs::msg::Image, sensor_msgs::msg::dds_::Image_PubSubType>(Case::k64B);
+  Register<sensor_msgs::msg::LaserScan, sensor_msgs::msg::dds_::LaserScan_PubSubType>(
+      Case::kScan720);
+  Register<sensor_msgs::msg::Image, sensor_msgs::msg::dds_::Image_PubSubType>(Case::k64KiB);
+  Register<sensor_msgs::msg::Image, sensor_msgs::msg::dds_::Image_PubSubType>(Case::kRgb320x240);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

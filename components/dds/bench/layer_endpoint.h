@@ -1,5 +1,6 @@
-// The Saviour-layer counterpart of PlainEndpoint: a Node with a Publisher and a Subscription,
-// callbacks on an executor thread, the same QoS as the plain baseline.
+// The Saviour-layer counterpart of PlainEndpoint: a Node with a Publisher and a Subscription
+// whose callbacks run on an executor thread (or, with on_receive_thread, on Fast DDS's
+// receive thread as the plain baseline does); the same QoS as the plain baseline.
 #ifndef SAVIOUR_DDS_BENCH_LAYER_ENDPOINT_H_
 #define SAVIOUR_DDS_BENCH_LAYER_ENDPOINT_H_
 
@@ -25,18 +26,21 @@ template <class Msg>
 class LayerEndpoint {
  public:
   LayerEndpoint(int domain, const std::string& out_topic, const std::string& in_topic,
-                std::function<void(Msg&)> on_sample, const std::string& backend = "fastdds") {
+                std::function<void(Msg&)> on_sample, bool on_receive_thread,
+                const std::string& backend = "fastdds") {
     dds::NodeOptions options;
     options.name = "bench_" + std::to_string(getpid());
     options.domain_id = domain;
     options.backend = backend;
     node_ = std::move(dds::Node::Create(options)).value();
     publisher_ = node_->CreatePublisher<Msg>(out_topic, BenchProfile()).value();
-    subscription_ = node_->template CreateSubscription<Msg>(
-                             in_topic, BenchProfile(),
-                             [on_sample](const Msg& m, const dds::SampleInfo&) {
-                               on_sample(const_cast<Msg&>(m));
-                             })
+    subscription_ = node_
+                        ->template CreateSubscription<Msg>(
+                            in_topic, BenchProfile(),
+                            [on_sample](const Msg& m, const dds::SampleInfo&) {
+                              on_sample(const_cast<Msg&>(m));
+                            },
+                            dds::SubscriptionOptions{on_receive_thread})
                         .value();
     spinner_ = std::thread([this] {
       node_->executor().SpinUntil([this] { return stop_.load(); }, std::chrono::hours(24));

@@ -14,7 +14,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
 #include <functional>
 #include <string>
 
@@ -46,7 +45,8 @@ class PlainEndpoint : public fdds::DataReaderListener {
     participant_ = factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT);
     fdds::TypeSupport type(new PubSubType());
     type.register_type(participant_);
-    auto* out = participant_->create_topic(out_topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
+    auto* out =
+        participant_->create_topic(out_topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     auto* in = participant_->create_topic(in_topic, type.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -221,14 +221,26 @@ EventCallback Node::EventSink(const std::string& topic,
 }
 
 Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription,
-                    const std::string& topic, const QosSpec& spec) {
+                    const std::string& topic, const QosSpec& spec,
+                    const SubscriptionOptions& options) {
   QosProfile qos;
   if (Status s = Prepare(topic, spec, &subscription->topic_, &qos); !s.ok()) return s;
   std::weak_ptr<Waitable> weak = subscription;
-  auto reader = participant_->CreateReader(
-      DdsName(subscription->topic_), subscription->type_, qos,
-      [this, weak] { executor_->Notify(weak); },
-      EventSink(subscription->topic_, subscription->counters_));
+  std::function<void()> on_data;
+  if (options.run_on_receive_thread) {
+    SubscriptionBase* raw = subscription.get();
+    on_data = [weak, raw] {
+      if (auto alive = weak.lock()) {
+        std::lock_guard<std::mutex> lock(raw->inline_mutex_);
+        alive->Execute();
+      }
+    };
+  } else {
+    on_data = [this, weak] { executor_->Notify(weak); };
+  }
+  auto reader = participant_->CreateReader(DdsName(subscription->topic_), subscription->type_,
+                                           qos, std::move(on_data),
+                                           EventSink(subscription->topic_, subscription->counters_));
   if (!reader.ok()) return reader.status();
   subscription->reader_ = std::move(reader).value();
   return Status();

@@ -11,6 +11,7 @@
 #include <deque>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,14 @@ class Publisher : public GenericPublisher {
   using GenericPublisher::GenericPublisher;
 };
 
+struct SubscriptionOptions {
+  // Runs the callback on the DDS thread that received the sample instead of the executor's,
+  // saving one thread hand-off per sample (see docs/PERFORMANCE.md). The callback then runs
+  // concurrently with the executor's callbacks and must do its own locking; callbacks of one
+  // subscription never overlap. For latency-critical relays only.
+  bool run_on_receive_thread = false;
+};
+
 // Untyped subscription: the executor drains it; typed callers use Subscription<T>.
 class SubscriptionBase : public Waitable {
  public:
@@ -111,6 +120,7 @@ class SubscriptionBase : public Waitable {
   const TypeSupport& type_;
   std::unique_ptr<Reader> reader_;
   std::shared_ptr<EndpointCounters> counters_;
+  std::mutex inline_mutex_;  // serialises Execute() on receive threads (run_on_receive_thread)
 };
 
 template <class T>
@@ -196,10 +206,11 @@ class Node {
 
   template <class T>
   Result<std::shared_ptr<Subscription<T>>> CreateSubscription(
-      const std::string& topic, const QosSpec& qos, typename Subscription<T>::Callback callback) {
+      const std::string& topic, const QosSpec& qos, typename Subscription<T>::Callback callback,
+      const SubscriptionOptions& options = {}) {
     auto subscription =
         std::make_shared<Subscription<T>>("", TypeSupportOf<T>(), std::move(callback));
-    if (Status s = Attach(subscription, topic, qos); !s.ok()) return s;
+    if (Status s = Attach(subscription, topic, qos, options); !s.ok()) return s;
     return subscription;
   }
 
@@ -223,7 +234,7 @@ class Node {
   Status Prepare(const std::string& topic, const QosSpec& spec, std::string* resolved,
                  QosProfile* qos) const;
   Status Attach(const std::shared_ptr<SubscriptionBase>& subscription, const std::string& topic,
-                const QosSpec& qos);
+                const QosSpec& qos, const SubscriptionOptions& options = {});
   Status AttachWriter(GenericPublisher* publisher, const std::string& topic,
                       const TypeSupport& type, const QosSpec& qos);
   static std::string DdsName(const std::string& ros_topic);
