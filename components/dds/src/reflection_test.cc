@@ -15,11 +15,13 @@ TEST(ReflectionTest, JsonKeepsFieldOrderAndTypes) {
   sensor_msgs::msg::LaserScan scan;
   scan.header().frame_id("robot1/laser");
   scan.angle_min(-1.5f);
+  scan.range_max(2.6f);
   scan.ranges({1.0f, NAN, INFINITY});
   const auto json = ToJson(scan);
   EXPECT_EQ(json.begin().key(), "header");
   EXPECT_EQ(json["header"]["frame_id"], "robot1/laser");
   EXPECT_EQ(json["angle_min"], -1.5);
+  EXPECT_EQ(json["range_max"], 2.6);  // shortest decimal of the float, not 2.5999999
   EXPECT_EQ(json["ranges"][1], "nan");
   EXPECT_EQ(json["ranges"][2], "inf");
 }

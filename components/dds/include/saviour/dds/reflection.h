@@ -6,7 +6,9 @@
 #include <yaml-cpp/yaml.h>
 
 #include <array>
+#include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -132,7 +134,7 @@ Status FromYamlAt(const YAML::Node& node, const std::string& path, T* value) {
 }  // namespace internal
 
 // JSON of a field or message. NaN and infinities, which JSON lacks, become the strings
-// "nan", "inf" and "-inf"; 8-bit integers are numbers.
+// "nan", "inf" and "-inf"; 8-bit integers are numbers; floats are their shortest decimal.
 template <class T>
 nlohmann::ordered_json ToJson(const T& value) {
   if constexpr (std::is_same_v<T, bool>) {
@@ -146,6 +148,14 @@ nlohmann::ordered_json ToJson(const T& value) {
   } else if constexpr (std::is_floating_point_v<T>) {
     if (std::isnan(value)) return "nan";
     if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+    if constexpr (std::is_same_v<T, float>) {
+      // The shortest decimal that reads back as this float: 2.6f prints as 2.6, not as
+      // 2.5999999046325684.
+      char text[32];
+      const auto end = std::to_chars(text, text + sizeof(text), value).ptr;
+      *end = '\0';
+      return std::strtod(text, nullptr);
+    }
     return value;
   } else if constexpr (std::is_same_v<T, std::string>) {
     return value;
