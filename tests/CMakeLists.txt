@@ -6,9 +6,30 @@ saviour_executable(dds_peer SRCS dds/dds_peer_main.cc DEPS saviour_dds CLI11::CL
                    nlohmann_json::nlohmann_json)
 set_target_properties(dds_peer PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 
-saviour_test(dds_multiprocess_test SRCS dds/dds_multiprocess_test.cc
-  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 90)
+# The vendor conformance suite: every test, for each (publisher vendor, subscriber vendor).
+add_executable(dds_multiprocess_test dds/dds_multiprocess_test.cc)
+set_target_properties(dds_multiprocess_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_compile_options(dds_multiprocess_test PRIVATE ${SAVIOUR_WARNINGS})
+target_compile_definitions(dds_multiprocess_test PRIVATE SAVIOUR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           SAVIOUR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests")
+target_link_libraries(dds_multiprocess_test PRIVATE saviour_test_support nlohmann_json::nlohmann_json
+                      GTest::gtest)
 add_dependencies(dds_multiprocess_test dds_peer saviour)
+include(GoogleTest)
+set(offset 0)
+foreach(combination "fastdds;fastdds" "cyclonedds;cyclonedds" "fastdds;cyclonedds" "cyclonedds;fastdds")
+  list(GET combination 0 pub)
+  list(GET combination 1 sub)
+  gtest_discover_tests(dds_multiprocess_test TEST_PREFIX "${pub}_to_${sub}."
+    EXTRA_ARGS --pub-dds=${pub} --sub-dds=${sub} --domain-offset=${offset}
+    DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 90)
+  # Domains 7..30 of the suite move to 137.., 167.., 197..: clear of the simulator's 100-119.
+  if(offset EQUAL 0)
+    set(offset 130)
+  else()
+    math(EXPR offset "${offset} + 30")
+  endif()
+endforeach()
 
 # ROS 2 wire compatibility, judged by an independent decoder (npm, installed by scripts/setup).
 saviour_executable(wire_fixture SRCS wire/wire_fixture_main.cc DEPS saviour_dds
@@ -20,3 +41,11 @@ add_test(NAME WireTest.Ros2StandardTypesDecodeWithFoxgloveReader
                  ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests 41
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/wire)
 set_tests_properties(WireTest.Ros2StandardTypesDecodeWithFoxgloveReader PROPERTIES TIMEOUT 180)
+
+# Fast DDS <-> Cyclone DDS for every type in idl/.
+saviour_executable(wire_reader SRCS wire/wire_reader_main.cc DEPS saviour_dds
+                   nlohmann_json::nlohmann_json)
+set_target_properties(wire_reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+saviour_test(cross_vendor_test SRCS wire/cross_vendor_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 180)
+add_dependencies(cross_vendor_test wire_fixture wire_reader)

@@ -29,8 +29,10 @@ saviour_library(saviour_dds
     src/qos.cc
     src/type_support.cc
     fastdds/fastdds_backend.cc
+    cyclonedds/cyclone_serdata.cc
+    cyclonedds/cyclonedds_backend.cc
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_qos.cc
-  DEPS fastrtps
+  DEPS fastrtps CycloneDDS::ddsc
   PUBLIC_DEPS saviour_dds_api saviour_msgs yaml-cpp fmt::fmt Threads::Threads)
 
 # Run-time type lookup for tools.

@@ -1,5 +1,7 @@
-// Real Fast DDS between separate processes: every test counts samples, never just "matched".
-// Each test uses its own domain so CTest can run them in parallel.
+// Real DDS between separate processes: every test counts samples, never just "matched".
+// The same suite is the vendor conformance suite: CTest runs it once per combination of
+// publishing and subscribing vendor (--pub-dds, --sub-dds), each combination in its own
+// range of domains (--domain-offset) so all run in parallel.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -17,7 +19,27 @@ using saviour::testing::Subprocess;
 const std::string kPeer = std::string(SAVIOUR_TEST_BIN_DIR) + "/dds_peer";
 const std::string kSaviour = std::string(SAVIOUR_BIN_DIR) + "/saviour";
 
+// Set from the command line (see main): --pub-dds=V --sub-dds=V --domain-offset=N.
+std::string kPubDds = "fastdds";
+std::string kSubDds = "fastdds";
+int kDomainOffset = 0;
+
+// The test's domain, moved into this vendor combination's range.
+std::string Domain(int base) { return std::to_string(base + kDomainOffset); }
+
 std::vector<std::string> Args(std::initializer_list<std::string> list) { return list; }
+
+// A publishing or subscribing program's arguments, with its vendor and domain.
+std::vector<std::string> Pub(std::initializer_list<std::string> list, int domain) {
+  std::vector<std::string> args(list);
+  args.insert(args.end(), {"--dds", kPubDds, "--domain", Domain(domain)});
+  return args;
+}
+std::vector<std::string> Sub(std::initializer_list<std::string> list, int domain) {
+  std::vector<std::string> args(list);
+  args.insert(args.end(), {"--dds", kSubDds, "--domain", Domain(domain)});
+  return args;
+}
 
 nlohmann::json LastJsonLine(const std::string& out) {
   const size_t start = out.rfind("\n{");
@@ -26,12 +48,12 @@ nlohmann::json LastJsonLine(const std::string& out) {
 }
 
 TEST(DdsMultiprocessTest, KeyedInstancesPerRobotArriveInOrder) {
-  Subprocess sub(Args({kPeer, "sub", "--qos", "events", "--expect", "30", "--timeout", "20",
-                       "--domain", "21"}));
+  Subprocess sub(Sub({kPeer, "sub", "--qos", "events", "--expect", "30", "--timeout", "20"}, 21));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s)) << sub.err();
-  auto pub = RunProcess(Args({kPeer, "pub", "--qos", "events", "--robots", "robot1,robot2,robot3",
-                       "--count", "10", "--domain", "21"}),
-                 30s);
+  auto pub = RunProcess(
+      Pub({kPeer, "pub", "--qos", "events", "--robots", "robot1,robot2,robot3", "--count", "10"},
+          21),
+      30s);
   ASSERT_EQ(pub.exit_code, 0) << pub.err;
   ASSERT_EQ(sub.Wait(30s), 0) << sub.err();
   auto summary = LastJsonLine(sub.out());
@@ -43,13 +65,15 @@ TEST(DdsMultiprocessTest, KeyedInstancesPerRobotArriveInOrder) {
 }
 
 TEST(DdsMultiprocessTest, TransientLocalLateJoinerGetsLastStateOfEachRobot) {
-  Subprocess pub(Args({kPeer, "pub", "--qos", "state", "--robots", "robot1,robot2", "--count",
-                       "5", "--linger", "30", "--domain", "22"}));
+  Subprocess pub(Pub({kPeer, "pub", "--qos", "state", "--robots", "robot1,robot2", "--count", "5",
+                      "--linger", "30"},
+                     22));
   ASSERT_TRUE(pub.WaitForOutput("published 10", 15s)) << pub.err();
   // Joins after everything was published.
-  auto sub = RunProcess(Args({kPeer, "sub", "--qos", "state", "--expect", "2", "--settle", "1",
-                       "--timeout", "15", "--domain", "22"}),
-                 30s);
+  auto sub = RunProcess(
+      Sub({kPeer, "sub", "--qos", "state", "--expect", "2", "--settle", "1", "--timeout", "15"},
+          22),
+      30s);
   ASSERT_EQ(sub.exit_code, 0) << sub.err;
   auto summary = LastJsonLine(sub.out);
   EXPECT_EQ(summary["received"], 2);  // depth 1 per instance
@@ -58,10 +82,9 @@ TEST(DdsMultiprocessTest, TransientLocalLateJoinerGetsLastStateOfEachRobot) {
 }
 
 TEST(DdsMultiprocessTest, ReliableDeliversEverySampleInOrder) {
-  Subprocess sub(Args({kPeer, "sub", "--qos", "events", "--expect", "2000", "--timeout", "30",
-                       "--domain", "23"}));
+  Subprocess sub(Sub({kPeer, "sub", "--qos", "events", "--expect", "2000", "--timeout", "30"}, 23));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
-  auto pub = RunProcess(Args({kPeer, "pub", "--qos", "events", "--count", "2000", "--domain", "23"}), 60s);
+  auto pub = RunProcess(Pub({kPeer, "pub", "--qos", "events", "--count", "2000"}, 23), 60s);
   ASSERT_EQ(pub.exit_code, 0) << pub.err;
   ASSERT_EQ(sub.Wait(40s), 0) << sub.err();
   auto summary = LastJsonLine(sub.out());
@@ -70,12 +93,11 @@ TEST(DdsMultiprocessTest, ReliableDeliversEverySampleInOrder) {
 }
 
 TEST(DdsMultiprocessTest, BestEffortReaderOfReliableWriterReceives) {
-  Subprocess sub(Args({kPeer, "sub", "--qos", "sensor_data", "--expect", "20", "--timeout", "20",
-                       "--domain", "24"}));
+  Subprocess sub(
+      Sub({kPeer, "sub", "--qos", "sensor_data", "--expect", "20", "--timeout", "20"}, 24));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
-  auto pub = RunProcess(Args({kPeer, "pub", "--qos", "default", "--count", "20", "--rate", "100",
-                       "--domain", "24"}),
-                 30s);
+  auto pub = RunProcess(
+      Pub({kPeer, "pub", "--qos", "default", "--count", "20", "--rate", "100"}, 24), 30s);
   ASSERT_EQ(pub.exit_code, 0) << pub.err;
   ASSERT_EQ(sub.Wait(30s), 0);
   auto summary = LastJsonLine(sub.out());
@@ -85,11 +107,11 @@ TEST(DdsMultiprocessTest, BestEffortReaderOfReliableWriterReceives) {
 }
 
 TEST(DdsMultiprocessTest, ReliableReaderOfBestEffortWriterIsReportedIncompatible) {
-  Subprocess pub(Args({kPeer, "pub", "--qos", "sensor_data", "--count", "50", "--rate", "10",
-                       "--linger", "10", "--domain", "25"}));
-  auto sub = RunProcess(Args({kPeer, "sub", "--qos", "events", "--expect", "1", "--timeout", "4",
-                       "--domain", "25"}),
-                 20s);
+  Subprocess pub(
+      Pub({kPeer, "pub", "--qos", "sensor_data", "--count", "50", "--rate", "10", "--linger", "10"},
+          25));
+  auto sub = RunProcess(
+      Sub({kPeer, "sub", "--qos", "events", "--expect", "1", "--timeout", "4"}, 25), 20s);
   ASSERT_EQ(sub.exit_code, 0) << sub.err;
   auto summary = LastJsonLine(sub.out);
   EXPECT_EQ(summary["received"], 0);
@@ -99,23 +121,23 @@ TEST(DdsMultiprocessTest, ReliableReaderOfBestEffortWriterIsReportedIncompatible
 }
 
 TEST(DdsMultiprocessTest, TransientLocalReaderOfVolatileWriterIsReportedIncompatible) {
-  Subprocess pub(Args({kPeer, "pub", "--qos", "command", "--count", "5", "--linger", "10",
-                       "--domain", "26"}));
-  auto sub = RunProcess(Args({kPeer, "sub", "--qos", "state", "--expect", "1", "--timeout", "4",
-                       "--domain", "26"}),
-                 20s);
+  Subprocess pub(Pub({kPeer, "pub", "--qos", "command", "--count", "5", "--linger", "10"}, 26));
+  auto sub =
+      RunProcess(Sub({kPeer, "sub", "--qos", "state", "--expect", "1", "--timeout", "4"}, 26), 20s);
   auto summary = LastJsonLine(sub.out);
   EXPECT_EQ(summary["received"], 0);
   EXPECT_EQ(summary["policy"], "DURABILITY");
 }
 
 TEST(DdsMultiprocessTest, LargeImageSamplesArriveIntact) {
-  Subprocess sub(Args({kPeer, "sub", "--kind", "image", "--topic", "/robot1/image", "--qos",
-                       "events", "--expect", "10", "--timeout", "30", "--domain", "27"}));
+  Subprocess sub(Sub({kPeer, "sub", "--kind", "image", "--topic", "/robot1/image", "--qos",
+                      "events", "--expect", "10", "--timeout", "30"},
+                     27));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
-  auto pub = RunProcess(Args({kPeer, "pub", "--kind", "image", "--topic", "/robot1/image", "--qos",
-                       "events", "--count", "10", "--domain", "27"}),
-                 40s);
+  auto pub = RunProcess(Pub({kPeer, "pub", "--kind", "image", "--topic", "/robot1/image", "--qos",
+                             "events", "--count", "10"},
+                            27),
+                        40s);
   ASSERT_EQ(pub.exit_code, 0) << pub.err;
   ASSERT_EQ(sub.Wait(40s), 0);
   auto summary = LastJsonLine(sub.out());
@@ -126,7 +148,7 @@ TEST(DdsMultiprocessTest, LargeImageSamplesArriveIntact) {
 TEST(DdsMultiprocessTest, BadQosFileIsRejectedWithAPreciseMessage) {
   const std::string path = "/tmp/saviour_bad_qos_" + std::to_string(getpid()) + ".yaml";
   std::ofstream(path) << "profiles:\n  fast:\n    reliability: reliable\n    depth: lots\n";
-  auto r = RunProcess(Args({kPeer, "pub", "--qos", "fast", "--qos-file", path, "--domain", "28"}), 20s);
+  auto r = RunProcess(Pub({kPeer, "pub", "--qos", "fast", "--qos-file", path}, 28), 20s);
   std::remove(path.c_str());
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find(path + ":4: profile 'fast': key 'depth': expected a positive integer, "
@@ -136,20 +158,22 @@ TEST(DdsMultiprocessTest, BadQosFileIsRejectedWithAPreciseMessage) {
 }
 
 TEST(DdsMultiprocessTest, UnknownProfileIsRejected) {
-  auto r = RunProcess(Args({kPeer, "pub", "--qos", "warp_speed", "--domain", "28"}), 20s);
+  auto r = RunProcess(Pub({kPeer, "pub", "--qos", "warp_speed"}, 28), 20s);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("unknown QoS profile 'warp_speed'"), std::string::npos) << r.err;
 }
 
 // The acceptance line of the foundation issue: echo prints a real sample from another process.
 TEST(TopicToolsTest, EchoPrintsAScanPublishedByAnotherProcess) {
-  Subprocess pub(Args({kSaviour, "topic", "pub", "/robot1/scan", "sensor_msgs/msg/LaserScan",
-                       "{header: {frame_id: robot1/laser}, angle_min: -1.5, range_max: 20.0, "
-                       "ranges: [1.25, 2.5, 20.0]}",
-                       "--qos", "sensor_data", "--rate", "10", "--domain", "7"}));
-  auto echo = RunProcess(Args({kSaviour, "topic", "echo", "/robot1/scan", "--domain", "7", "--count",
-                        "1", "--json", "--timeout", "20"}),
-                  30s);
+  Subprocess pub(Pub({kSaviour, "topic", "pub", "/robot1/scan", "sensor_msgs/msg/LaserScan",
+                      "{header: {frame_id: robot1/laser}, angle_min: -1.5, range_max: 20.0, "
+                      "ranges: [1.25, 2.5, 20.0]}",
+                      "--qos", "sensor_data", "--rate", "10"},
+                     7));
+  auto echo = RunProcess(
+      Sub({kSaviour, "topic", "echo", "/robot1/scan", "--count", "1", "--json", "--timeout", "20"},
+          7),
+      30s);
   ASSERT_EQ(echo.exit_code, 0) << echo.err;
   auto sample = nlohmann::json::parse(echo.out.substr(0, echo.out.find('\n')));
   EXPECT_EQ(sample["header"]["frame_id"], "robot1/laser");
@@ -158,26 +182,26 @@ TEST(TopicToolsTest, EchoPrintsAScanPublishedByAnotherProcess) {
 }
 
 TEST(TopicToolsTest, EchoGetsTransientLocalStateAndListShowsTypes) {
-  Subprocess pub(Args({kPeer, "pub", "--qos", "state", "--topic", "/robot7/status", "--robots",
-                       "robot7", "--count", "3", "--linger", "30", "--domain", "29"}));
+  Subprocess pub(Pub({kPeer, "pub", "--qos", "state", "--topic", "/robot7/status", "--robots",
+                      "robot7", "--count", "3", "--linger", "30"},
+                     29));
   ASSERT_TRUE(pub.WaitForOutput("published 3", 15s));
-  auto list = RunProcess(Args({kSaviour, "topic", "list", "-t", "--domain", "29"}), 20s);
+  auto list = RunProcess(Sub({kSaviour, "topic", "list", "-t"}, 29), 20s);
   EXPECT_NE(list.out.find("/robot7/status [saviour_msgs/msg/RobotStatus]"), std::string::npos)
       << list.out;
-  auto echo = RunProcess(Args({kSaviour, "topic", "echo", "/robot7/status", "--domain", "29", "--count",
-                        "1", "--timeout", "20"}),
-                  30s);
+  auto echo = RunProcess(
+      Sub({kSaviour, "topic", "echo", "/robot7/status", "--count", "1", "--timeout", "20"}, 29),
+      30s);
   ASSERT_EQ(echo.exit_code, 0) << echo.err;
   EXPECT_NE(echo.out.find("robot_id: 'robot7'"), std::string::npos) << echo.out;
   EXPECT_NE(echo.out.find("last_command_id: 2"), std::string::npos) << echo.out;
 }
 
 TEST(TopicToolsTest, HzMeasuresTheRate) {
-  Subprocess pub(Args({kSaviour, "topic", "pub", "/hz_test", "std_msgs/msg/Header", "{}", "--rate",
-                       "20", "--domain", "30"}));
-  auto hz = RunProcess(Args({kSaviour, "topic", "hz", "/hz_test", "--domain", "30", "--reports", "3",
-                      "--timeout", "20"}),
-                40s);
+  Subprocess pub(
+      Pub({kSaviour, "topic", "pub", "/hz_test", "std_msgs/msg/Header", "{}", "--rate", "20"}, 30));
+  auto hz = RunProcess(
+      Sub({kSaviour, "topic", "hz", "/hz_test", "--reports", "3", "--timeout", "20"}, 30), 40s);
   ASSERT_EQ(hz.exit_code, 0) << hz.err;
   const size_t at = hz.out.rfind("average rate: ");
   ASSERT_NE(at, std::string::npos) << hz.out;
@@ -188,8 +212,8 @@ TEST(TopicToolsTest, HzMeasuresTheRate) {
 
 TEST(TopicToolsTest, PubRejectsBadYamlAndUnknownTypes) {
   auto r = RunProcess(Args({kSaviour, "topic", "pub", "/x", "geometry_msgs/msg/Twist",
-                     "{linear: {x: fast}}", "--count", "1"}),
-               20s);
+                            "{linear: {x: fast}}", "--count", "1"}),
+                      20s);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("field 'linear.x': expected a number, got 'fast'"), std::string::npos)
       << r.err;
@@ -199,3 +223,22 @@ TEST(TopicToolsTest, PubRejectsBadYamlAndUnknownTypes) {
 }
 
 }  // namespace
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    auto value = [&](const std::string& flag) { return arg.substr(flag.size()); };
+    if (arg.rfind("--pub-dds=", 0) == 0) {
+      kPubDds = value("--pub-dds=");
+    } else if (arg.rfind("--sub-dds=", 0) == 0) {
+      kSubDds = value("--sub-dds=");
+    } else if (arg.rfind("--domain-offset=", 0) == 0) {
+      kDomainOffset = std::stoi(value("--domain-offset="));
+    } else {
+      std::fprintf(stderr, "unknown argument %s\n", argv[i]);
+      return 2;
+    }
+  }
+  return RUN_ALL_TESTS();
+}

@@ -196,6 +196,8 @@ int TopicEcho(const EchoOptions& options) {
     return 2;
   }
   const std::string dds_topic = dds::DdsTopicName(topic.value());
+  const auto deadline =
+      steady_clock::now() + std::chrono::nanoseconds(static_cast<int64_t>(options.timeout_s * 1e9));
 
   std::string type_name = options.type;
   TopicGraph::TopicInfo info;
@@ -272,10 +274,12 @@ int TopicEcho(const EchoOptions& options) {
     std::cerr << "error: " << subscription.status().message() << "\n";
     return 1;
   }
-  const auto limit = options.timeout_s > 0
-                         ? std::chrono::nanoseconds(static_cast<int64_t>(options.timeout_s * 1e9))
-                         : std::chrono::nanoseconds(std::chrono::hours(24 * 365));
-  node.executor().SpinUntil([&] { return options.count && received >= *options.count; }, limit);
+  // --timeout bounds the whole command, discovery included.
+  const auto remaining = options.timeout_s > 0
+                             ? deadline - steady_clock::now()
+                             : std::chrono::nanoseconds(std::chrono::hours(24 * 365));
+  node.executor().SpinUntil([&] { return options.count && received >= *options.count; },
+                            std::max<std::chrono::nanoseconds>(remaining, std::chrono::nanoseconds(0)));
   subscription.value().reset();
   type.support->destroy(sample);
   if (options.count && received < *options.count) {
