@@ -4,7 +4,9 @@
 // range of domains (--domain-offset) so all run in parallel.
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <cstdio>
+#include <thread>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
@@ -94,7 +96,7 @@ TEST(DdsMultiprocessTest, ReliableDeliversEverySampleInOrder) {
 
 TEST(DdsMultiprocessTest, BestEffortReaderOfReliableWriterReceives) {
   Subprocess sub(
-      Sub({kPeer, "sub", "--qos", "sensor_data", "--expect", "20", "--timeout", "20"}, 24));
+      Sub({kPeer, "sub", "--qos", "sensor_data", "--expect", "20", "--timeout", "5"}, 24));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
   auto pub = RunProcess(
       Pub({kPeer, "pub", "--qos", "default", "--count", "20", "--rate", "100"}, 24), 30s);
@@ -127,6 +129,41 @@ TEST(DdsMultiprocessTest, TransientLocalReaderOfVolatileWriterIsReportedIncompat
   auto summary = LastJsonLine(sub.out);
   EXPECT_EQ(summary["received"], 0);
   EXPECT_EQ(summary["policy"], "DURABILITY");
+}
+
+// The `status` profile: 2 s deadline and 2 s liveliness lease. A robot that goes quiet misses
+// its deadline; one that dies is declared not alive.
+TEST(DdsMultiprocessTest, SilentWriterMissesItsDeadline) {
+  Subprocess sub(Sub({kPeer, "sub", "--qos", "status", "--expect", "1000", "--timeout", "6"}, 31));
+  ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
+  // Publishes once, then stays alive but silent for 5 s.
+  Subprocess pub(Pub({kPeer, "pub", "--qos", "status", "--count", "1", "--linger", "5"}, 31));
+  ASSERT_EQ(sub.Wait(30s), 0) << sub.err();
+  auto summary = LastJsonLine(sub.out());
+  EXPECT_EQ(summary["received"], 1);
+  EXPECT_GE(summary["deadline_missed"].get<int>(), 1);
+  EXPECT_NE(sub.err().find("deadline missed"), std::string::npos) << sub.err();
+}
+
+TEST(DdsMultiprocessTest, KilledWriterLosesLiveliness) {
+  Subprocess sub(Sub({kPeer, "sub", "--qos", "status", "--expect", "1000", "--timeout", "8"}, 32));
+  ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
+  Subprocess pub(Pub({kPeer, "pub", "--qos", "status", "--count", "1", "--linger", "60"}, 32));
+  ASSERT_TRUE(pub.WaitForOutput("published", 15s));
+  std::this_thread::sleep_for(1s);
+  pub.Signal(SIGKILL);  // no goodbye on the wire: only the lease can tell
+  ASSERT_EQ(sub.Wait(30s), 0) << sub.err();
+  auto summary = LastJsonLine(sub.out());
+  EXPECT_EQ(summary["received"], 1);
+  if (kPubDds == "cyclonedds" && kSubDds == "fastdds") {
+    // Pinned interop gap (docs/QOS.md): a Fast DDS 2.9 reader never reports a Cyclone 0.10
+    // writer alive, so liveliness cannot tell when it dies; the deadline still can
+    // (SilentWriterMissesItsDeadline passes for this pair).
+    EXPECT_EQ(summary["max_alive_writers"], 0);
+    return;
+  }
+  EXPECT_EQ(summary["max_alive_writers"], 1);  // it was alive...
+  EXPECT_EQ(summary["alive_writers"], 0);      // ...and the lease noticed its death
 }
 
 TEST(DdsMultiprocessTest, LargeImageSamplesArriveIntact) {

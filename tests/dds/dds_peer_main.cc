@@ -168,8 +168,13 @@ int main(int argc, char** argv) {
     subscription = s.value();
   }
   std::cout << "subscribed" << std::endl;
-  node.executor().SpinUntil([&] { return received >= expect; },
-                            std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)));
+  int max_alive_writers = 0;  // sampled while waiting: liveliness rises, then may fall
+  node.executor().SpinUntil(
+      [&] {
+        max_alive_writers = std::max(max_alive_writers, subscription->counters().alive_writers);
+        return received >= expect;
+      },
+      std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)));
   node.executor().SpinUntil([] { return false; },
                             std::chrono::milliseconds(static_cast<int>(settle_s * 1000)));
   summary["received"] = received;
@@ -177,6 +182,9 @@ int main(int argc, char** argv) {
   summary["matched"] = subscription->MatchedPublications();
   summary["incompatible_qos"] = subscription->counters().incompatible_qos;
   summary["policy"] = subscription->counters().last_incompatible_policy;
+  summary["deadline_missed"] = subscription->counters().deadline_missed;
+  summary["alive_writers"] = subscription->counters().alive_writers;
+  summary["max_alive_writers"] = max_alive_writers;
   nlohmann::ordered_json robots_json = nlohmann::ordered_json::object();
   for (const auto& [id, seen] : per_robot) {
     robots_json[id] = {{"count", seen.size()}, {"last_battery", last_battery[id]}};
