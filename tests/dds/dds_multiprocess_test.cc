@@ -146,22 +146,17 @@ TEST(DdsMultiprocessTest, SilentWriterMissesItsDeadline) {
 }
 
 TEST(DdsMultiprocessTest, KilledWriterLosesLiveliness) {
-  Subprocess sub(Sub({kPeer, "sub", "--qos", "status", "--expect", "1000", "--timeout", "8"}, 32));
+  Subprocess sub(Sub({kPeer, "sub", "--qos", "status", "--expect", "1000", "--timeout", "9"}, 32));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
-  Subprocess pub(Pub({kPeer, "pub", "--qos", "status", "--count", "1", "--linger", "60"}, 32));
+  Subprocess pub(Pub({kPeer, "pub", "--qos", "status", "--count", "1", "--linger", "60",
+                      "--wait-subscribers", "1"},
+                     32));
   ASSERT_TRUE(pub.WaitForOutput("published", 15s));
-  std::this_thread::sleep_for(1s);
+  std::this_thread::sleep_for(2500ms);  // more than a lease: liveliness has been asserted
   pub.Signal(SIGKILL);  // no goodbye on the wire: only the lease can tell
   ASSERT_EQ(sub.Wait(30s), 0) << sub.err();
   auto summary = LastJsonLine(sub.out());
   EXPECT_EQ(summary["received"], 1);
-  if (kPubDds == "cyclonedds" && kSubDds == "fastdds") {
-    // Pinned interop gap (docs/QOS.md): a Fast DDS 2.9 reader never reports a Cyclone 0.10
-    // writer alive, so liveliness cannot tell when it dies; the deadline still can
-    // (SilentWriterMissesItsDeadline passes for this pair).
-    EXPECT_EQ(summary["max_alive_writers"], 0);
-    return;
-  }
   EXPECT_EQ(summary["max_alive_writers"], 1);  // it was alive...
   EXPECT_EQ(summary["alive_writers"], 0);      // ...and the lease noticed its death
 }

@@ -62,6 +62,9 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "Samples per second (0: as fast as possible)");
   app.add_option("--expect", expect);
   app.add_option("--linger", linger_s, "pub: seconds to stay up after publishing");
+  int wait_subscribers = -1;
+  app.add_option("--wait-subscribers", wait_subscribers,
+                 "pub: subscribers to wait for (default 1, or 0 with --linger)");
   app.add_option("--timeout", timeout_s);
   app.add_option("--settle", settle_s, "sub: seconds to keep listening after --expect");
   app.allow_extras();
@@ -117,7 +120,7 @@ int main(int argc, char** argv) {
       matched = [&] { return image_pub->MatchedSubscriptions(); };
       publish = [&](int i) { return image_pub->Publish(MakeImage(i)); };
     }
-    const int wanted_subscribers = linger_s > 0 ? 0 : 1;
+    const int wanted_subscribers = wait_subscribers >= 0 ? wait_subscribers : linger_s > 0 ? 0 : 1;
     node.executor().SpinUntil([&] { return matched() >= wanted_subscribers; }, 5s);
     const int total = count * static_cast<int>(kind == "status" ? robot_ids.size() : 1);
     for (int i = 0; i < total; ++i) {
