@@ -4,6 +4,8 @@
 #   history: keep_last | keep_all               depth: N (keep_last)
 #   deadline_s, lifespan_s, liveliness_lease_s: seconds (optional)
 #   liveliness: automatic | manual_by_topic     heartbeat_period_s: reliable writers' heartbeat
+#   max_blocking_s: how long a reliable Publish may wait for acknowledgements when the
+#     writer's history is full before it fails (default 0.1)
 #   max_samples: resource limit for keep_all (optional; default unlimited)
 profiles:
   # Interactive defaults, like ROS 2's.
@@ -42,12 +44,14 @@ profiles:
     depth: 1000
     heartbeat_period_s: 0.1
 
-  # Victim reports and other events that must never be lost.
+  # Victim reports and other events that must never be lost: a full history makes Publish
+  # wait for acknowledgements (up to 5 s) rather than fail.
   events:
     reliability: reliable
     durability: transient_local
     history: keep_all
     heartbeat_period_s: 0.1
+    max_blocking_s: 5.0
 
   # Operator commands and goals: reliable, not replayed to late joiners.
   command:

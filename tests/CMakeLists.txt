@@ -49,3 +49,8 @@ set_target_properties(wire_reader PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BI
 saviour_test(cross_vendor_test SRCS wire/cross_vendor_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 180)
 add_dependencies(cross_vendor_test wire_fixture wire_reader)
+
+# Two hosts in network namespaces over a lossy veth link (root).
+saviour_test(lossy_link_test SRCS net/lossy_link_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 150)
+add_dependencies(lossy_link_test dds_peer)

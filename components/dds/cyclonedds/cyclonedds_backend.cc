@@ -36,12 +36,11 @@ std::string PolicyName(uint32_t id) {
 // The profile as Cyclone QoS (docs/QOS.md has the mapping and what Cyclone cannot express).
 dds_qos_t* MakeQos(const QosProfile& profile) {
   dds_qos_t* qos = dds_create_qos();
-  // Reliable writers block up to 100 ms when a keep_all history is full, as Fast DDS does.
   dds_qset_reliability(qos,
                        profile.reliability == QosProfile::Reliability::kReliable
                            ? DDS_RELIABILITY_RELIABLE
                            : DDS_RELIABILITY_BEST_EFFORT,
-                       DDS_MSECS(100));
+                       ToDuration(profile.max_blocking_s));
   dds_qset_durability(qos, profile.durability == QosProfile::Durability::kTransientLocal
                                ? DDS_DURABILITY_TRANSIENT_LOCAL
                                : DDS_DURABILITY_VOLATILE);

@@ -103,6 +103,7 @@ void ApplyCommon(const QosProfile& profile, Qos* qos) {
   qos->reliability().kind = profile.reliability == QosProfile::Reliability::kReliable
                                 ? fdds::RELIABLE_RELIABILITY_QOS
                                 : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  qos->reliability().max_blocking_time = ToDuration(profile.max_blocking_s);
   qos->durability().kind = profile.durability == QosProfile::Durability::kTransientLocal
                                ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS
                                : fdds::VOLATILE_DURABILITY_QOS;

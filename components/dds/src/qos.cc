@@ -104,6 +104,10 @@ Result<QosProfile> ParseProfile(const std::string& source, const std::string& na
       s = p.Seconds(value, key, &profile.liveliness_lease_s);
     } else if (key == "heartbeat_period_s") {
       s = p.Seconds(value, key, &profile.heartbeat_period_s);
+    } else if (key == "max_blocking_s") {
+      std::optional<double> seconds;
+      s = p.Seconds(value, key, &seconds);
+      if (seconds) profile.max_blocking_s = *seconds;
     } else if (key == "liveliness") {
       s = p.Choice(value, key, {"automatic", "manual_by_topic"}, &choice);
       profile.liveliness = choice == "manual_by_topic" ? QosProfile::Liveliness::kManualByTopic
@@ -114,7 +118,7 @@ Result<QosProfile> ParseProfile(const std::string& source, const std::string& na
       s = Status::Error(p.Where(entry.first, key) +
                         ": unknown key (known: reliability, durability, history, depth, "
                         "deadline_s, lifespan_s, liveliness, liveliness_lease_s, "
-                        "heartbeat_period_s, max_samples)");
+                        "heartbeat_period_s, max_blocking_s, max_samples)");
     }
     if (!s.ok()) return s;
   }
