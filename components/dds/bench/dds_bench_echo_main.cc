@@ -2,7 +2,7 @@
 // samples and answers a "last" with the burst's count, through the Saviour layer or plain
 // Fast DDS (the same code path the benchmark's near side uses).
 //
-//   dds_bench_echo plain|layer|layer-inline CASE DOMAIN     (CASE: 0=64B 1=scan720 2=64KiB
+//   dds_bench_echo plain|layer|layer-inline|cyclone CASE DOMAIN     (CASE: 0=64B 1=scan720 2=64KiB
 //   3=rgb320x240)
 
 #include <cstdlib>
@@ -52,9 +52,11 @@ int Run(const std::string& impl, int domain) {
       return std::make_unique<Plain>(domain, "rt/bench/pong", "rt/bench/ping", std::move(cb));
     });
   }
+  // "layer", "layer-inline" (Fast DDS), "cyclone" (the layer on Cyclone DDS).
   return Echo<Layer, Msg>([domain, impl](std::function<void(Msg&)> cb) {
     return std::make_unique<Layer>(domain, "/bench/pong", "/bench/ping", std::move(cb),
-                                   impl == "layer-inline");
+                                   impl == "layer-inline",
+                                   impl == "cyclone" ? "cyclonedds" : "fastdds");
   });
 }
 
@@ -62,7 +64,7 @@ int Run(const std::string& impl, int domain) {
 
 int main(int argc, char** argv) {
   if (argc != 4) {
-    std::cerr << "usage: dds_bench_echo plain|layer|layer-inline CASE DOMAIN\n";
+    std::cerr << "usage: dds_bench_echo plain|layer|layer-inline|cyclone CASE DOMAIN\n";
     return 2;
   }
   const std::string impl = argv[1];

@@ -71,10 +71,11 @@ double Percentile(std::vector<double> v, double p) {
 }
 
 template <class Endpoint, class Msg>
-void RunBench(benchmark::State& state, const std::string& impl, Case c, int domain, bool throughput,
+void RunBench(benchmark::State& state, const std::string& echo_impl, Case c, int domain,
+              bool throughput,
               std::function<std::unique_ptr<Endpoint>(std::function<void(Msg&)>)> make) {
   testing::Subprocess echo(
-      {g_echo_path, impl, std::to_string(static_cast<int>(c)), std::to_string(domain)});
+      {g_echo_path, echo_impl, std::to_string(static_cast<int>(c)), std::to_string(domain)});
   if (!echo.WaitForOutput("ready", std::chrono::seconds(10))) {
     state.SkipWithError(("echo did not start: " + echo.err()).c_str());
     return;
@@ -165,21 +166,37 @@ void Register(Case c) {
   using Layer = LayerEndpoint<Msg>;
   const int latency_iterations = c == Case::kRgb320x240 ? 300 : c == Case::k64KiB ? 500 : 2000;
   for (bool throughput : {false, true}) {
-    for (const std::string impl : {"plain", "layer", "layer-inline"}) {
+    // name, near side, far side (the echo): plain Fast DDS, the layer on Fast DDS (callbacks on
+    // the executor or the receive thread), the layer on Cyclone, and the two vendors mixed.
+    const struct Variant {
+      const char* name;
+      const char* near_impl;
+      const char* echo_impl;
+    } kVariants[] = {{"plain", "plain", "plain"},
+                     {"layer", "layer", "layer"},
+                     {"layer-inline", "layer-inline", "layer-inline"},
+                     {"cyclone", "cyclone", "cyclone"},
+                     {"fastdds-cyclone", "layer", "cyclone"}};
+    for (const Variant& v : kVariants) {
       const std::string name =
-          std::string(throughput ? "Throughput/" : "Latency/") + CaseName(c) + "/" + impl;
+          std::string(throughput ? "Throughput/" : "Latency/") + CaseName(c) + "/" + v.name;
+      const std::string near_impl = v.near_impl, echo_impl = v.echo_impl;
       auto* b = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
         const int d = NextDomain();
-        if (impl == "plain") {
-          RunBench<Plain, Msg>(state, impl, c, d, throughput, [d](std::function<void(Msg&)> cb) {
-            return std::make_unique<Plain>(d, "rt/bench/ping", "rt/bench/pong", std::move(cb));
-          });
+        if (near_impl == "plain") {
+          RunBench<Plain, Msg>(state, echo_impl, c, d, throughput,
+                               [d](std::function<void(Msg&)> cb) {
+                                 return std::make_unique<Plain>(d, "rt/bench/ping",
+                                                                "rt/bench/pong", std::move(cb));
+                               });
         } else {
-          const bool on_receive_thread = impl == "layer-inline";
-          RunBench<Layer, Msg>(state, impl, c, d, throughput,
-                               [d, on_receive_thread](std::function<void(Msg&)> cb) {
+          const bool on_receive_thread = near_impl == "layer-inline";
+          const std::string backend = near_impl == "cyclone" ? "cyclonedds" : "fastdds";
+          RunBench<Layer, Msg>(state, echo_impl, c, d, throughput,
+                               [d, on_receive_thread, backend](std::function<void(Msg&)> cb) {
                                  return std::make_unique<Layer>(d, "/bench/ping", "/bench/pong",
-                                                                std::move(cb), on_receive_thread);
+                                                                std::move(cb), on_receive_thread,
+                                                                backend);
                                });
         }
       });
