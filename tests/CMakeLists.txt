@@ -54,3 +54,11 @@ add_dependencies(cross_vendor_test wire_fixture wire_reader)
 saviour_test(lossy_link_test SRCS net/lossy_link_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 150)
 add_dependencies(lossy_link_test dds_peer)
+
+# Every C++ file is clang-formatted (.clang-format, Google base).
+find_program(CLANG_FORMAT clang-format)
+if(CLANG_FORMAT)
+  add_test(NAME StyleTest.SourcesAreClangFormatted
+           COMMAND sh -c "git ls-files '*.cc' '*.h' | xargs ${CLANG_FORMAT} --dry-run -Werror"
+           WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endif()

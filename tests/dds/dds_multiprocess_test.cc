@@ -6,9 +6,9 @@
 
 #include <csignal>
 #include <cstdio>
-#include <thread>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "subprocess.h"
 
@@ -153,7 +153,7 @@ TEST(DdsMultiprocessTest, KilledWriterLosesLiveliness) {
                      32));
   ASSERT_TRUE(pub.WaitForOutput("published", 15s));
   std::this_thread::sleep_for(2500ms);  // more than a lease: liveliness has been asserted
-  pub.Signal(SIGKILL);  // no goodbye on the wire: only the lease can tell
+  pub.Signal(SIGKILL);                  // no goodbye on the wire: only the lease can tell
   ASSERT_EQ(sub.Wait(30s), 0) << sub.err();
   auto summary = LastJsonLine(sub.out());
   EXPECT_EQ(summary["received"], 1);

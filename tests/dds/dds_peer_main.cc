@@ -35,7 +35,8 @@ sensor_msgs::msg::Image MakeImage(int index) {
   image.encoding("rgb8");
   image.step(320 * 3);
   image.data().resize(320 * 240 * 3);
-  for (size_t i = 0; i < image.data().size(); ++i) image.data()[i] = static_cast<uint8_t>(i + index);
+  for (size_t i = 0; i < image.data().size(); ++i)
+    image.data()[i] = static_cast<uint8_t>(i + index);
   image.header().frame_id("frame" + std::to_string(index));
   return image;
 }
@@ -128,7 +129,8 @@ int main(int argc, char** argv) {
         std::cerr << "error: " << s.message() << "\n";
         return 1;
       }
-      if (rate_hz > 0) node.executor().SpinOnce(std::chrono::microseconds(static_cast<int64_t>(1e6 / rate_hz)));
+      if (rate_hz > 0)
+        node.executor().SpinOnce(std::chrono::microseconds(static_cast<int64_t>(1e6 / rate_hz)));
     }
     std::cout << "published " << total << std::endl;
     node.executor().SpinUntil([] { return false; },
@@ -148,7 +150,8 @@ int main(int argc, char** argv) {
     auto s = node.CreateSubscription<saviour_msgs::msg::RobotStatus>(
         topic, qos, [&](const saviour_msgs::msg::RobotStatus& m, const SampleInfo&) {
           auto& seen = per_robot[m.robot_id()];
-          if (!seen.empty() && static_cast<int>(m.last_command_id()) <= seen.back()) in_order = false;
+          if (!seen.empty() && static_cast<int>(m.last_command_id()) <= seen.back())
+            in_order = false;
           seen.push_back(static_cast<int>(m.last_command_id()));
           last_battery[m.robot_id()] = m.battery_fraction();
           ++received;
@@ -195,7 +198,8 @@ int main(int argc, char** argv) {
   summary["robots"] = robots_json;
   if (kind == "image") {
     bool all_ok = !checksums.empty();
-    for (size_t i = 0; i < checksums.size(); ++i) all_ok &= checksums[i] == Checksum(MakeImage(static_cast<int>(i)).data());
+    for (size_t i = 0; i < checksums.size(); ++i)
+      all_ok &= checksums[i] == Checksum(MakeImage(static_cast<int>(i)).data());
     summary["images_intact"] = all_ok;
   }
   std::cout << summary.dump() << std::endl;

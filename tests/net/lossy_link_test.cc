@@ -24,7 +24,8 @@ int Sh(const std::string& command) { return std::system((command + " >/dev/null 
 // Two namespaces "a" and "b" on 10.77.<n>.1/.2 with `loss_percent` inbound UDP loss each.
 class LossyLink {
  public:
-  LossyLink(int n, int loss_percent) : tag_(std::to_string(getpid() % 100000) + "_" + std::to_string(n)) {
+  LossyLink(int n, int loss_percent)
+      : tag_(std::to_string(getpid() % 100000) + "_" + std::to_string(n)) {
     a_ = "sav_a_" + tag_;
     b_ = "sav_b_" + tag_;
     const std::string va = "sva" + tag_, vb = "svb" + tag_;
@@ -43,7 +44,8 @@ class LossyLink {
             Sh("ip -n " + ns + " route add 224.0.0.0/4 dev " + dev) == 0 &&
             Sh("ip netns exec " + ns + " nft add table inet saviour_loss") == 0 &&
             Sh("ip netns exec " + ns +
-               " nft add chain inet saviour_loss input '{ type filter hook input priority 0; }'") == 0 &&
+               " nft add chain inet saviour_loss input '{ type filter hook input priority 0; }'") ==
+                0 &&
             Sh("ip netns exec " + ns + " nft add rule inet saviour_loss input iifname " + dev +
                " meta l4proto udp numgen random mod 100 '<' " + std::to_string(loss_percent) +
                " counter drop") == 0;
@@ -54,7 +56,8 @@ class LossyLink {
     <transport_descriptor>
       <transport_id>udp</transport_id>
       <type>UDPv4</type>
-      <interfaceWhiteList><address>)" << ip << R"(</address></interfaceWhiteList>
+      <interfaceWhiteList><address>)" << ip
+                                      << R"(</address></interfaceWhiteList>
     </transport_descriptor>
   </transport_descriptors>
   <participant profile_name="saviour_lossy" is_default_profile="true">
@@ -80,8 +83,8 @@ class LossyLink {
   long Dropped() const {
     long total = 0;
     for (const auto& ns : {a_, b_}) {
-      saviour::testing::Subprocess list(
-          {"/usr/sbin/ip", "netns", "exec", ns, "/usr/sbin/nft", "list", "table", "inet", "saviour_loss"});
+      saviour::testing::Subprocess list({"/usr/sbin/ip", "netns", "exec", ns, "/usr/sbin/nft",
+                                         "list", "table", "inet", "saviour_loss"});
       list.Wait(std::chrono::seconds(10));
       const size_t at = list.out().find("packets ");
       if (at != std::string::npos) total += std::stol(list.out().substr(at + 8));
@@ -90,8 +93,10 @@ class LossyLink {
   }
   // argv that runs `args` inside namespace `ns` with that host's DDS configuration.
   std::vector<std::string> In(const std::string& ns, std::vector<std::string> args) const {
-    std::vector<std::string> argv = {"/usr/sbin/ip", "netns", "exec", ns, "/usr/bin/env",
-                                     "FASTRTPS_DEFAULT_PROFILES_FILE=" + ProfilesFile(ns)};
+    std::vector<std::string> argv = {
+        "/usr/sbin/ip", "netns",
+        "exec",         ns,
+        "/usr/bin/env", "FASTRTPS_DEFAULT_PROFILES_FILE=" + ProfilesFile(ns)};
     argv.insert(argv.end(), args.begin(), args.end());
     return argv;
   }
@@ -119,14 +124,14 @@ TEST_P(LossyLinkTest, ReliableDeliversEverySampleInOrderDespiteTwentyPercentLoss
   ASSERT_TRUE(link.ok()) << "could not build the namespaces (ip/nft missing?)";
   const std::string domain = std::to_string(50 + n);
   const int kSamples = 300;
-  Subprocess sub(link.In(link.b(), {kPeer, "sub", "--qos", "events", "--expect",
-                                    std::to_string(kSamples), "--timeout", "60", "--dds",
-                                    reader_vendor, "--domain", domain}));
+  Subprocess sub(
+      link.In(link.b(), {kPeer, "sub", "--qos", "events", "--expect", std::to_string(kSamples),
+                         "--timeout", "60", "--dds", reader_vendor, "--domain", domain}));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 20s)) << sub.err();
-  Subprocess pub(link.In(link.a(), {kPeer, "pub", "--qos", "events", "--count",
-                                    std::to_string(kSamples), "--rate", "200", "--linger", "60",
-                                    "--wait-subscribers", "1", "--dds", writer_vendor,
-                                    "--domain", domain}));
+  Subprocess pub(link.In(
+      link.a(),
+      {kPeer, "pub", "--qos", "events", "--count", std::to_string(kSamples), "--rate", "200",
+       "--linger", "60", "--wait-subscribers", "1", "--dds", writer_vendor, "--domain", domain}));
   ASSERT_EQ(sub.Wait(90s), 0) << sub.err();
   auto summary = LastJsonLine(sub.out());
   pub.Signal(SIGTERM);
@@ -138,14 +143,13 @@ TEST_P(LossyLinkTest, ReliableDeliversEverySampleInOrderDespiteTwentyPercentLoss
   EXPECT_GT(link.Dropped(), 20) << "the link did not lose packets: the test proved nothing";
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    VendorPairs, LossyLinkTest,
-    ::testing::Values(std::make_tuple("fastdds", "fastdds", 1),
-                      std::make_tuple("cyclonedds", "cyclonedds", 2),
-                      std::make_tuple("fastdds", "cyclonedds", 3),
-                      std::make_tuple("cyclonedds", "fastdds", 4)),
-    [](const auto& info) {
-      return std::get<0>(info.param) + "_to_" + std::get<1>(info.param);
-    });
+INSTANTIATE_TEST_SUITE_P(VendorPairs, LossyLinkTest,
+                         ::testing::Values(std::make_tuple("fastdds", "fastdds", 1),
+                                           std::make_tuple("cyclonedds", "cyclonedds", 2),
+                                           std::make_tuple("fastdds", "cyclonedds", 3),
+                                           std::make_tuple("cyclonedds", "fastdds", 4)),
+                         [](const auto& info) {
+                           return std::get<0>(info.param) + "_to_" + std::get<1>(info.param);
+                         });
 
 }  // namespace

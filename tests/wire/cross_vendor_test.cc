@@ -34,9 +34,9 @@ void CheckEveryType(const std::string& writer_vendor, const std::string& reader_
   ASSERT_TRUE(fixture.WaitForOutput("ready", 30s)) << fixture.err();
   const auto expected = ParseLines(fixture.out(), "expected");
   ASSERT_GE(expected.size(), 40u);
-  auto reader = RunProcess({kTests + "/wire_reader", "--timeout", "60", "--dds", reader_vendor,
-                            "--domain", domain},
-                           90s);
+  auto reader = RunProcess(
+      {kTests + "/wire_reader", "--timeout", "60", "--dds", reader_vendor, "--domain", domain},
+      90s);
   EXPECT_EQ(reader.exit_code, 0) << reader.err;
   const auto received = ParseLines(reader.out, "received");
   for (const auto& [type, sent] : expected) {

@@ -1,6 +1,7 @@
 // wire_fixture: publishes one filled sample of every generated type on /wire/<pkg>/<Type>
 // (reliable, transient-local, so late readers get it) and prints one manifest line per type:
-//   {"type": "sensor_msgs/msg/LaserScan", "topic": "/wire/sensor_msgs/LaserScan", "expected": {...}}
+//   {"type": "sensor_msgs/msg/LaserScan", "topic": "/wire/sensor_msgs/LaserScan", "expected":
+//   {...}}
 // then "ready", and stays up until SIGINT/SIGTERM. Used by check_ros2_wire.mjs.
 //
 //   wire_fixture --domain D
@@ -28,24 +29,24 @@ int main(int argc, char** argv) {
   std::vector<std::shared_ptr<saviour::dds::GenericPublisher>> publishers;
   int seed = 1;
   bool ok = true;
-#define SAVIOUR_PUBLISH_ONE(T)                                                           \
-  {                                                                                      \
-    T sample;                                                                            \
-    saviour::dds::testing::SampleFiller(seed).Fill(&sample);                             \
-    seed += 1000;                                                                        \
-    std::string ros = saviour::dds::MessageTraits<T>::kRosName;                          \
-    std::string topic = "/wire/" + ros.substr(0, ros.find('/')) + "/" +                  \
-                        ros.substr(ros.rfind('/') + 1);                                  \
-    auto pub = node.value()->CreatePublisher<T>(topic, "state");                         \
-    if (!pub.ok() || !pub.value()->Publish(sample).ok()) {                               \
-      std::cerr << "error: cannot publish " << ros << "\n";                              \
-      ok = false;                                                                        \
-    } else {                                                                             \
-      publishers.push_back(pub.value());                                                 \
-      nlohmann::ordered_json line = {                                                    \
-          {"type", ros}, {"topic", topic}, {"expected", saviour::dds::ToJson(sample)}};  \
-      std::cout << line.dump() << "\n";                                                  \
-    }                                                                                    \
+#define SAVIOUR_PUBLISH_ONE(T)                                                          \
+  {                                                                                     \
+    T sample;                                                                           \
+    saviour::dds::testing::SampleFiller(seed).Fill(&sample);                            \
+    seed += 1000;                                                                       \
+    std::string ros = saviour::dds::MessageTraits<T>::kRosName;                         \
+    std::string topic =                                                                 \
+        "/wire/" + ros.substr(0, ros.find('/')) + "/" + ros.substr(ros.rfind('/') + 1); \
+    auto pub = node.value()->CreatePublisher<T>(topic, "state");                        \
+    if (!pub.ok() || !pub.value()->Publish(sample).ok()) {                              \
+      std::cerr << "error: cannot publish " << ros << "\n";                             \
+      ok = false;                                                                       \
+    } else {                                                                            \
+      publishers.push_back(pub.value());                                                \
+      nlohmann::ordered_json line = {                                                   \
+          {"type", ros}, {"topic", topic}, {"expected", saviour::dds::ToJson(sample)}}; \
+      std::cout << line.dump() << "\n";                                                 \
+    }                                                                                   \
   }
   SAVIOUR_FOR_EACH_MESSAGE_TYPE(SAVIOUR_PUBLISH_ONE)
 #undef SAVIOUR_PUBLISH_ONE

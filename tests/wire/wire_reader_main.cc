@@ -37,24 +37,23 @@ int main(int argc, char** argv) {
   }
   std::vector<std::shared_ptr<saviour::dds::SubscriptionBase>> subscriptions;
   std::set<std::string> missing;
-#define SAVIOUR_SUBSCRIBE_ONE(T)                                                           \
-  {                                                                                        \
-    const std::string ros = saviour::dds::MessageTraits<T>::kRosName;                      \
-    const std::string topic = "/wire/" + ros.substr(0, ros.find('/')) + "/" +              \
-                              ros.substr(ros.rfind('/') + 1);                              \
-    missing.insert(ros);                                                                   \
-    auto sub = node.value()->CreateSubscription<T>(                                        \
-        topic, "state", [ros, &missing](const T& msg, const saviour::dds::SampleInfo&) {   \
-          if (!missing.erase(ros)) return;                                                 \
-          nlohmann::ordered_json line = {{"type", ros},                                    \
-                                         {"received", saviour::dds::ToJson(msg)}};         \
-          std::cout << line.dump() << std::endl;                                           \
-        });                                                                                \
-    if (!sub.ok()) {                                                                       \
-      std::cerr << "error: " << sub.status().message() << "\n";                            \
-      return 1;                                                                            \
-    }                                                                                      \
-    subscriptions.push_back(sub.value());                                                  \
+#define SAVIOUR_SUBSCRIBE_ONE(T)                                                                  \
+  {                                                                                               \
+    const std::string ros = saviour::dds::MessageTraits<T>::kRosName;                             \
+    const std::string topic =                                                                     \
+        "/wire/" + ros.substr(0, ros.find('/')) + "/" + ros.substr(ros.rfind('/') + 1);           \
+    missing.insert(ros);                                                                          \
+    auto sub = node.value()->CreateSubscription<T>(                                               \
+        topic, "state", [ros, &missing](const T& msg, const saviour::dds::SampleInfo&) {          \
+          if (!missing.erase(ros)) return;                                                        \
+          nlohmann::ordered_json line = {{"type", ros}, {"received", saviour::dds::ToJson(msg)}}; \
+          std::cout << line.dump() << std::endl;                                                  \
+        });                                                                                       \
+    if (!sub.ok()) {                                                                              \
+      std::cerr << "error: " << sub.status().message() << "\n";                                   \
+      return 1;                                                                                   \
+    }                                                                                             \
+    subscriptions.push_back(sub.value());                                                         \
   }
   SAVIOUR_FOR_EACH_MESSAGE_TYPE(SAVIOUR_SUBSCRIBE_ONE)
 #undef SAVIOUR_SUBSCRIBE_ONE

@@ -184,11 +184,10 @@ void Register(Case c) {
       auto* b = benchmark::RegisterBenchmark(name.c_str(), [=](benchmark::State& state) {
         const int d = NextDomain();
         if (near_impl == "plain") {
-          RunBench<Plain, Msg>(state, echo_impl, c, d, throughput,
-                               [d](std::function<void(Msg&)> cb) {
-                                 return std::make_unique<Plain>(d, "rt/bench/ping",
-                                                                "rt/bench/pong", std::move(cb));
-                               });
+          RunBench<Plain, Msg>(
+              state, echo_impl, c, d, throughput, [d](std::function<void(Msg&)> cb) {
+                return std::make_unique<Plain>(d, "rt/bench/ping", "rt/bench/pong", std::move(cb));
+              });
         } else {
           const bool on_receive_thread = near_impl == "layer-inline";
           const std::string backend = near_impl == "cyclone" ? "cyclonedds" : "fastdds";

@@ -120,9 +120,9 @@ class Lexer {
 };
 
 const std::set<std::string>& Primitives() {
-  static const std::set<std::string> kPrimitives = {
-      "boolean", "octet",  "char",   "int8",   "uint8", "int16", "uint16",
-      "int32",   "uint32", "int64",  "uint64", "float", "double"};
+  static const std::set<std::string> kPrimitives = {"boolean", "octet",  "char",  "int8",   "uint8",
+                                                    "int16",   "uint16", "int32", "uint32", "int64",
+                                                    "uint64",  "float",  "double"};
   return kPrimitives;
 }
 
@@ -292,7 +292,8 @@ class Parser {
     Expect("}");
     Expect(";");
     if (s.members.empty()) FailAt(line, "struct " + name + " has no members (not valid in IDL 4)");
-    if (!s.is_final) FailAt(line, "struct " + name + " must be @final for Fast DDS/Cyclone interop");
+    if (!s.is_final)
+      FailAt(line, "struct " + name + " must be @final for Fast DDS/Cyclone interop");
     return s;
   }
 
@@ -345,8 +346,7 @@ class Parser {
 
 }  // namespace
 
-std::optional<File> ParseIdl(const std::string& path, const std::string& text,
-                             std::string* error) {
+std::optional<File> ParseIdl(const std::string& path, const std::string& text, std::string* error) {
   std::vector<Token> tokens;
   std::string lex_error;
   if (!Lexer(text).Run(&tokens, &lex_error)) {

@@ -12,40 +12,40 @@ namespace saviour::idl {
 struct TypeRef {
   enum class Kind { kPrimitive, kString, kSequence, kNamed };
   Kind kind = Kind::kPrimitive;
-  std::string name;                  // primitive keyword or scoped struct name "a::msg::dds_::T_"
-  std::vector<TypeRef> element;      // one element for kSequence
-  std::optional<int> bound;          // sequence<T, N> or string<N>
+  std::string name;              // primitive keyword or scoped struct name "a::msg::dds_::T_"
+  std::vector<TypeRef> element;  // one element for kSequence
+  std::optional<int> bound;      // sequence<T, N> or string<N>
 };
 
 struct Member {
   TypeRef type;
   std::string name;
-  std::vector<int> array_dims;       // double covariance[36] -> {36}
+  std::vector<int> array_dims;  // double covariance[36] -> {36}
   bool is_key = false;
-  std::string doc;                   // trailing // comment: unit and frame
+  std::string doc;  // trailing // comment: unit and frame
 };
 
 struct Constant {
   TypeRef type;
   std::string name;
-  std::string value;                 // literal as written
+  std::string value;  // literal as written
 };
 
 struct Struct {
-  std::string scoped_name;           // "sensor_msgs::msg::dds_::LaserScan_"
+  std::string scoped_name;  // "sensor_msgs::msg::dds_::LaserScan_"
   std::string doc;
   bool is_final = false;
   std::vector<Member> members;
 };
 
 struct ConstantModule {
-  std::string scoped_name;           // "sensor_msgs::msg::BatteryState_Constants"
+  std::string scoped_name;  // "sensor_msgs::msg::BatteryState_Constants"
   std::vector<Constant> constants;
 };
 
 struct File {
-  std::string path;                  // relative to the IDL root: "sensor_msgs/msg/LaserScan.idl"
-  std::vector<std::string> includes; // as written in #include "..."
+  std::string path;                   // relative to the IDL root: "sensor_msgs/msg/LaserScan.idl"
+  std::vector<std::string> includes;  // as written in #include "..."
   std::vector<Struct> structs;
   std::vector<ConstantModule> constant_modules;
 };

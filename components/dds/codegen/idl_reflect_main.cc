@@ -62,8 +62,8 @@ std::string EmitHeader(const std::vector<File>& files) {
       std::string ns, base;
       SplitScoped(s.scoped_name, &ns, &base);
       const std::string marker = "::dds_";
-      if (ns.size() > marker.size() && ns.compare(ns.size() - marker.size(), marker.size(),
-                                                  marker) == 0 && base.back() == '_') {
+      if (ns.size() > marker.size() &&
+          ns.compare(ns.size() - marker.size(), marker.size(), marker) == 0 && base.back() == '_') {
         h << "namespace " << ns.substr(0, ns.size() - marker.size()) << " { using "
           << base.substr(0, base.size() - 1) << " = dds_::" << base << "; }\n";
       }
@@ -104,8 +104,8 @@ std::string EmitSource(const std::string& header_name, const std::vector<File>& 
      << "#include \"" << header_name << "\"\n#include \"saviour/dds/type_registry.h\"\n\n"
      << "namespace saviour::dds {\nnamespace {\n\n";
   for (const File& f : files) {
-    cc << "constexpr const char* k" << Identifier(f.path) << " = R\"saviour_idl(" << texts.at(f.path)
-       << ")saviour_idl\";\n";
+    cc << "constexpr const char* k" << Identifier(f.path) << " = R\"saviour_idl("
+       << texts.at(f.path) << ")saviour_idl\";\n";
   }
   cc << "\n}  // namespace\n\nconst std::vector<TypeEntry>& GeneratedTypes() {\n"
      << "  static const std::vector<TypeEntry> kTypes = {\n";
@@ -133,7 +133,8 @@ int main(int argc, char** argv) {
     }
   }
   if (root.empty() || header.empty() || source.empty() || inputs.empty()) {
-    std::cerr << "usage: saviour-idl-reflect --root DIR --header OUT.h --source OUT.cc FILE.idl...\n";
+    std::cerr
+        << "usage: saviour-idl-reflect --root DIR --header OUT.h --source OUT.cc FILE.idl...\n";
     return 2;
   }
   std::vector<File> files;

@@ -70,9 +70,7 @@ bool EqKey(const ddsi_serdata* a, const ddsi_serdata* b) {
   return std::memcmp(SerdataOf(a)->keyhash.value, SerdataOf(b)->keyhash.value, 16) == 0;
 }
 
-uint32_t GetSize(const ddsi_serdata* d) {
-  return static_cast<uint32_t>(SerdataOf(d)->size);
-}
+uint32_t GetSize(const ddsi_serdata* d) { return static_cast<uint32_t>(SerdataOf(d)->size); }
 
 ddsi_serdata* FromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn_rdata* fragchain,
                       size_t size) {
@@ -89,13 +87,15 @@ ddsi_serdata* FromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn
     off = end;
   }
   SealBytes(d);
-  if (kind == SDK_DATA) FinishKey(d, *SertypeOf(type)->type, nullptr);
-  else d->c.hash = SertypeOf(type)->c.serdata_basehash;
+  if (kind == SDK_DATA)
+    FinishKey(d, *SertypeOf(type)->type, nullptr);
+  else
+    d->c.hash = SertypeOf(type)->c.serdata_basehash;
   return &d->c;
 }
 
-ddsi_serdata* FromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind,
-                         ddsrt_msg_iovlen_t niov, const ddsrt_iovec_t* iov, size_t size) {
+ddsi_serdata* FromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
+                         const ddsrt_iovec_t* iov, size_t size) {
   Serdata* d = NewSerdata(type, kind);
   d->bytes.reserve(size);
   for (ddsrt_msg_iovlen_t i = 0; i < niov; ++i) {
@@ -104,8 +104,10 @@ ddsi_serdata* FromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind,
   }
   d->bytes.resize(size);
   SealBytes(d);
-  if (kind == SDK_DATA) FinishKey(d, *SertypeOf(type)->type, nullptr);
-  else d->c.hash = SertypeOf(type)->c.serdata_basehash;
+  if (kind == SDK_DATA)
+    FinishKey(d, *SertypeOf(type)->type, nullptr);
+  else
+    d->c.hash = SertypeOf(type)->c.serdata_basehash;
   return &d->c;
 }
 
@@ -191,9 +193,9 @@ void GetKeyhash(const ddsi_serdata* d, ddsi_keyhash* buf, bool force_md5) {
 }
 
 const ddsi_serdata_ops kSerdataOps = {
-    &EqKey,     &GetSize, &FromSer,    &FromSerIov, &FromKeyhash,
-    &FromSample, &ToSer,  &ToSerRef,   &ToSerUnref, &ToSample,
-    &ToUntyped, &UntypedToSample, &Free, &Print,   &GetKeyhash,
+    &EqKey,      &GetSize,         &FromSer,  &FromSerIov, &FromKeyhash,
+    &FromSample, &ToSer,           &ToSerRef, &ToSerUnref, &ToSample,
+    &ToUntyped,  &UntypedToSample, &Free,     &Print,      &GetKeyhash,
 #ifdef DDS_HAS_SHM
     nullptr,  // get_sample_size: no Iceoryx shared memory
     nullptr,  // from_iox_buffer
@@ -228,9 +230,19 @@ uint32_t HashSertype(const ddsi_sertype* t) {
 }
 
 const ddsi_sertype_ops kSertypeOps = {
-    ddsi_sertype_v0, nullptr,       &FreeSertype, &ZeroSamples, &ReallocSamples, &FreeSamples,
-    &EqualSertype,   &HashSertype,  nullptr /* type_id */, nullptr /* type_map */,
-    nullptr /* type_info */, nullptr /* derive_sertype */, nullptr /* get_serialized_size */,
+    ddsi_sertype_v0,
+    nullptr,
+    &FreeSertype,
+    &ZeroSamples,
+    &ReallocSamples,
+    &FreeSamples,
+    &EqualSertype,
+    &HashSertype,
+    nullptr /* type_id */,
+    nullptr /* type_map */,
+    nullptr /* type_info */,
+    nullptr /* derive_sertype */,
+    nullptr /* get_serialized_size */,
     nullptr /* serialize_into */,
 };
 

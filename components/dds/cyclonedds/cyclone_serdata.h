@@ -23,8 +23,8 @@ struct Serdata {
   // RTPS payload with encapsulation header (empty for keys), zero-padded to a multiple of 4
   // so references handed to the protocol can cover the alignment bytes.
   std::vector<uint8_t> bytes;
-  size_t size = 0;  // the payload's size, without the padding
-  std::vector<uint8_t> key;    // big-endian key fields (keyed types)
+  size_t size = 0;           // the payload's size, without the padding
+  std::vector<uint8_t> key;  // big-endian key fields (keyed types)
   ddsi_keyhash_t keyhash{};
 };
 

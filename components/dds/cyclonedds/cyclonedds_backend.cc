@@ -21,15 +21,24 @@ dds_duration_t ToDuration(double seconds) { return static_cast<dds_duration_t>(s
 
 std::string PolicyName(uint32_t id) {
   switch (id) {
-    case DDS_RELIABILITY_QOS_POLICY_ID: return "RELIABILITY";
-    case DDS_DURABILITY_QOS_POLICY_ID: return "DURABILITY";
-    case DDS_DEADLINE_QOS_POLICY_ID: return "DEADLINE";
-    case DDS_LIVELINESS_QOS_POLICY_ID: return "LIVELINESS";
-    case DDS_OWNERSHIP_QOS_POLICY_ID: return "OWNERSHIP";
-    case DDS_LATENCYBUDGET_QOS_POLICY_ID: return "LATENCY_BUDGET";
-    case DDS_DESTINATIONORDER_QOS_POLICY_ID: return "DESTINATION_ORDER";
-    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID: return "DATA_REPRESENTATION";
-    default: return "POLICY_" + std::to_string(id);
+    case DDS_RELIABILITY_QOS_POLICY_ID:
+      return "RELIABILITY";
+    case DDS_DURABILITY_QOS_POLICY_ID:
+      return "DURABILITY";
+    case DDS_DEADLINE_QOS_POLICY_ID:
+      return "DEADLINE";
+    case DDS_LIVELINESS_QOS_POLICY_ID:
+      return "LIVELINESS";
+    case DDS_OWNERSHIP_QOS_POLICY_ID:
+      return "OWNERSHIP";
+    case DDS_LATENCYBUDGET_QOS_POLICY_ID:
+      return "LATENCY_BUDGET";
+    case DDS_DESTINATIONORDER_QOS_POLICY_ID:
+      return "DESTINATION_ORDER";
+    case DDS_DATA_REPRESENTATION_QOS_POLICY_ID:
+      return "DATA_REPRESENTATION";
+    default:
+      return "POLICY_" + std::to_string(id);
   }
 }
 
@@ -49,16 +58,16 @@ dds_qos_t* MakeQos(const QosProfile& profile) {
   } else {
     dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, profile.depth);
   }
-  dds_qset_resource_limits(qos, profile.max_samples > 0 ? profile.max_samples : DDS_LENGTH_UNLIMITED,
+  dds_qset_resource_limits(qos,
+                           profile.max_samples > 0 ? profile.max_samples : DDS_LENGTH_UNLIMITED,
                            DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
   if (profile.deadline_s) dds_qset_deadline(qos, ToDuration(*profile.deadline_s));
   if (profile.lifespan_s) dds_qset_lifespan(qos, ToDuration(*profile.lifespan_s));
-  dds_qset_liveliness(qos,
-                      profile.liveliness == QosProfile::Liveliness::kManualByTopic
-                          ? DDS_LIVELINESS_MANUAL_BY_TOPIC
-                          : DDS_LIVELINESS_AUTOMATIC,
-                      profile.liveliness_lease_s ? ToDuration(*profile.liveliness_lease_s)
-                                                 : DDS_INFINITY);
+  dds_qset_liveliness(
+      qos,
+      profile.liveliness == QosProfile::Liveliness::kManualByTopic ? DDS_LIVELINESS_MANUAL_BY_TOPIC
+                                                                   : DDS_LIVELINESS_AUTOMATIC,
+      profile.liveliness_lease_s ? ToDuration(*profile.liveliness_lease_s) : DDS_INFINITY);
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos, 1, &xcdr1);
   return qos;
@@ -193,8 +202,8 @@ class CycloneParticipant : public Participant {
   Status Init(const ParticipantOptions& options) {
     dds_qos_t* qos = dds_create_qos();
     dds_qset_entity_name(qos, options.name.empty() ? "saviour" : options.name.c_str());
-    participant_ = dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), qos,
-                                          nullptr);
+    participant_ =
+        dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), qos, nullptr);
     dds_delete_qos(qos);
     if (participant_ < 0) {
       return Status::Error(Error("Cyclone DDS could not create a participant in domain " +
@@ -234,9 +243,9 @@ class CycloneParticipant : public Participant {
     if (writer->writer_ < 0) {
       const dds_return_t rc = writer->writer_;
       writer->writer_ = 0;
-      return Status::Error(Error("Cyclone could not create a writer on " + topic +
-                                     " with profile '" + profile.name + "'",
-                                 rc));
+      return Status::Error(Error(
+          "Cyclone could not create a writer on " + topic + " with profile '" + profile.name + "'",
+          rc));
     }
     return std::unique_ptr<Writer>(std::move(writer));
   }
@@ -263,9 +272,9 @@ class CycloneParticipant : public Participant {
     if (reader->reader_ < 0) {
       const dds_return_t rc = reader->reader_;
       reader->reader_ = 0;
-      return Status::Error(Error("Cyclone could not create a reader on " + topic +
-                                     " with profile '" + profile.name + "'",
-                                 rc));
+      return Status::Error(Error(
+          "Cyclone could not create a reader on " + topic + " with profile '" + profile.name + "'",
+          rc));
     }
     return std::unique_ptr<Reader>(std::move(reader));
   }
@@ -302,9 +311,8 @@ class CycloneParticipant : public Participant {
     const dds_entity_t t =
         dds_create_topic_sertype(participant_, name.c_str(), &st, nullptr, nullptr, nullptr);
     if (t < 0) {
-      return Status::Error(Error("Cyclone could not create topic " + name + " of type " +
-                                     type.dds_name,
-                                 t));
+      return Status::Error(
+          Error("Cyclone could not create topic " + name + " of type " + type.dds_name, t));
     }
     // Cyclone may hand back an equal sertype it already had.
     topics_[name] = {t, reinterpret_cast<const cyclone::Sertype*>(st), &type};
@@ -338,8 +346,8 @@ class CycloneParticipant : public Participant {
           e.reliable = dds_qget_reliability(ep->qos, &reliability, &blocking) &&
                        reliability == DDS_RELIABILITY_RELIABLE;
           dds_durability_kind_t durability;
-          e.transient_local = dds_qget_durability(ep->qos, &durability) &&
-                              durability != DDS_DURABILITY_VOLATILE;
+          e.transient_local =
+              dds_qget_durability(ep->qos, &durability) && durability != DDS_DURABILITY_VOLATILE;
         }
         on_discovery_(e);
       }

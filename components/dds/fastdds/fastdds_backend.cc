@@ -1,5 +1,9 @@
 #include "fastdds_backend.h"
 
+#include <fastrtps/utils/md5.h>
+
+#include <cmath>
+#include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
@@ -11,10 +15,6 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
-#include <fastrtps/utils/md5.h>
-
-#include <cmath>
-#include <cstring>
 #include <map>
 #include <mutex>
 
@@ -79,20 +79,29 @@ class TypeAdapter : public fdds::TopicDataType {
 eprosima::fastrtps::Duration_t ToDuration(double seconds) {
   double whole = std::floor(seconds);
   return eprosima::fastrtps::Duration_t(static_cast<int32_t>(whole),
-                          static_cast<uint32_t>((seconds - whole) * 1e9));
+                                        static_cast<uint32_t>((seconds - whole) * 1e9));
 }
 
 std::string PolicyName(fdds::QosPolicyId_t id) {
   switch (id) {
-    case fdds::RELIABILITY_QOS_POLICY_ID: return "RELIABILITY";
-    case fdds::DURABILITY_QOS_POLICY_ID: return "DURABILITY";
-    case fdds::DEADLINE_QOS_POLICY_ID: return "DEADLINE";
-    case fdds::LIVELINESS_QOS_POLICY_ID: return "LIVELINESS";
-    case fdds::OWNERSHIP_QOS_POLICY_ID: return "OWNERSHIP";
-    case fdds::LATENCYBUDGET_QOS_POLICY_ID: return "LATENCY_BUDGET";
-    case fdds::DESTINATIONORDER_QOS_POLICY_ID: return "DESTINATION_ORDER";
-    case fdds::DATAREPRESENTATION_QOS_POLICY_ID: return "DATA_REPRESENTATION";
-    default: return "POLICY_" + std::to_string(id);
+    case fdds::RELIABILITY_QOS_POLICY_ID:
+      return "RELIABILITY";
+    case fdds::DURABILITY_QOS_POLICY_ID:
+      return "DURABILITY";
+    case fdds::DEADLINE_QOS_POLICY_ID:
+      return "DEADLINE";
+    case fdds::LIVELINESS_QOS_POLICY_ID:
+      return "LIVELINESS";
+    case fdds::OWNERSHIP_QOS_POLICY_ID:
+      return "OWNERSHIP";
+    case fdds::LATENCYBUDGET_QOS_POLICY_ID:
+      return "LATENCY_BUDGET";
+    case fdds::DESTINATIONORDER_QOS_POLICY_ID:
+      return "DESTINATION_ORDER";
+    case fdds::DATAREPRESENTATION_QOS_POLICY_ID:
+      return "DATA_REPRESENTATION";
+    default:
+      return "POLICY_" + std::to_string(id);
   }
 }
 
@@ -204,8 +213,8 @@ class FastDdsReader : public Reader, public fdds::DataReaderListener {
       info->source_timestamp_ns =
           static_cast<int64_t>(fast_info.source_timestamp.seconds()) * 1000000000LL +
           fast_info.source_timestamp.nanosec();
-      std::memcpy(info->writer_guid.data(), fast_info.sample_identity.writer_guid().guidPrefix.value,
-                  12);
+      std::memcpy(info->writer_guid.data(),
+                  fast_info.sample_identity.writer_guid().guidPrefix.value, 12);
       std::memcpy(info->writer_guid.data() + 12,
                   fast_info.sample_identity.writer_guid().entityId.value, 4);
       std::memcpy(info->instance.data(), fast_info.instance_handle.value, 16);
@@ -283,8 +292,7 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
   }
 
  private:
-  static void CopyGuid(const eprosima::fastrtps::rtps::GUID_t& guid,
-                       std::array<uint8_t, 16>* out) {
+  static void CopyGuid(const eprosima::fastrtps::rtps::GUID_t& guid, std::array<uint8_t, 16>* out) {
     std::memcpy(out->data(), guid.guidPrefix.value, 12);
     std::memcpy(out->data() + 12, guid.entityId.value, 4);
   }
@@ -312,8 +320,9 @@ class FastDdsParticipant : public Participant {
     // discovery servers, static peers) applies to every Saviour process.
     factory->get_default_participant_qos(qos);
     qos.name(options.name.empty() ? "saviour" : options.name);
-    participant_ = factory->create_participant(
-        options.domain_id, qos, listener_.get(), fdds::StatusMask::none());  // discovery callbacks only
+    participant_ =
+        factory->create_participant(options.domain_id, qos, listener_.get(),
+                                    fdds::StatusMask::none());  // discovery callbacks only
     if (participant_ == nullptr) {
       return Status::Error("Fast DDS could not create a participant in domain " +
                            std::to_string(options.domain_id) +
@@ -342,8 +351,8 @@ class FastDdsParticipant : public Participant {
     qos.endpoint().history_memory_policy =
         eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
     auto writer = std::make_unique<FastDdsWriter>(this, topic, std::move(on_event));
-    writer->writer_ = publisher_->create_datawriter(fast_topic, qos, writer.get(),
-                                                    fdds::StatusMask::all());
+    writer->writer_ =
+        publisher_->create_datawriter(fast_topic, qos, writer.get(), fdds::StatusMask::all());
     if (writer->writer_ == nullptr) {
       ReleaseTopic(topic);
       return Status::Error("Fast DDS could not create a writer on " + topic + " with profile '" +
@@ -365,8 +374,8 @@ class FastDdsParticipant : public Participant {
         eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
     auto reader =
         std::make_unique<FastDdsReader>(this, topic, std::move(on_data), std::move(on_event));
-    reader->reader_ = subscriber_->create_datareader(fast_topic, qos, reader.get(),
-                                                     fdds::StatusMask::all());
+    reader->reader_ =
+        subscriber_->create_datareader(fast_topic, qos, reader.get(), fdds::StatusMask::all());
     if (reader->reader_ == nullptr) {
       ReleaseTopic(topic);
       return Status::Error("Fast DDS could not create a reader on " + topic + " with profile '" +

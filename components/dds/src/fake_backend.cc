@@ -39,7 +39,8 @@ std::string Incompatibility(const QosProfile& offered, const QosProfile& request
       offered.durability == QosProfile::Durability::kVolatile) {
     return "DURABILITY";
   }
-  if (requested.deadline_s && (!offered.deadline_s || *offered.deadline_s > *requested.deadline_s)) {
+  if (requested.deadline_s &&
+      (!offered.deadline_s || *offered.deadline_s > *requested.deadline_s)) {
     return "DEADLINE";
   }
   return "";
@@ -49,8 +50,12 @@ class FakeReader : public Reader {
  public:
   FakeReader(int domain, std::string topic, const TypeSupport& type, QosProfile qos,
              std::function<void()> on_data, EventCallback on_event)
-      : domain_(domain), topic_(std::move(topic)), type_(type), qos_(std::move(qos)),
-        on_data_(std::move(on_data)), on_event_(std::move(on_event)) {}
+      : domain_(domain),
+        topic_(std::move(topic)),
+        type_(type),
+        qos_(std::move(qos)),
+        on_data_(std::move(on_data)),
+        on_event_(std::move(on_event)) {}
   ~FakeReader() override;
 
   bool TakeNext(void* sample, SampleInfo* info) override {
@@ -111,7 +116,10 @@ class FakeWriter : public Writer {
  public:
   FakeWriter(int domain, std::string topic, const TypeSupport& type, QosProfile qos,
              EventCallback on_event)
-      : domain_(domain), topic_(std::move(topic)), type_(type), qos_(std::move(qos)),
+      : domain_(domain),
+        topic_(std::move(topic)),
+        type_(type),
+        qos_(std::move(qos)),
         on_event_(std::move(on_event)) {
     guid_.fill(0);
     guid_[15] = g_next_guid++;
@@ -125,7 +133,8 @@ class FakeWriter : public Writer {
       return Status::Error("cannot serialise a sample for " + topic_);
     }
     stored.info.source_timestamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::chrono::system_clock::now().time_since_epoch()).count();
+                                          std::chrono::system_clock::now().time_since_epoch())
+                                          .count();
     stored.info.writer_guid = guid_;
     if (type_.is_keyed) {
       uint8_t key[256] = {};
@@ -226,8 +235,7 @@ class FakeParticipant : public Participant {
   }
 
   Result<std::unique_ptr<Reader>> CreateReader(const std::string& topic, const TypeSupport& type,
-                                               const QosProfile& qos,
-                                               std::function<void()> on_data,
+                                               const QosProfile& qos, std::function<void()> on_data,
                                                EventCallback on_event) override {
     auto reader = std::make_unique<FakeReader>(domain_, topic, type, qos, std::move(on_data),
                                                std::move(on_event));

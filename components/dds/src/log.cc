@@ -1,10 +1,11 @@
 #include "saviour/dds/log.h"
 
+#include <strings.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <strings.h>
 
 namespace saviour {
 
@@ -31,8 +32,8 @@ LogLevel Logger::DefaultLevel() {
 
 void Logger::Write(LogLevel level, const std::string& message) const {
   static const char* const kNames[] = {"DEBUG", "INFO", "WARN", "ERROR"};
-  const double now = std::chrono::duration<double>(
-                         std::chrono::system_clock::now().time_since_epoch()).count();
+  const double now =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   const std::string line =
       fmt::format("[{}] [{:.6f}] [{}]: {}\n", kNames[static_cast<int>(level)], now, name_, message);
   std::fwrite(line.data(), 1, line.size(), stderr);

@@ -8,7 +8,8 @@ namespace {
 // Checks a fully qualified name: "/" or "/tok/tok" with tokens of [A-Za-z0-9_] not starting
 // with a digit.
 Status CheckQualified(const std::string& name, const std::string& what) {
-  if (name.empty() || name[0] != '/') return Status::Error(what + " '" + name + "' is not absolute");
+  if (name.empty() || name[0] != '/')
+    return Status::Error(what + " '" + name + "' is not absolute");
   if (name == "/") return Status();
   if (name.back() == '/') return Status::Error(what + " '" + name + "' must not end with '/'");
   bool token_start = true;

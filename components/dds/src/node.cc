@@ -92,12 +92,14 @@ Result<std::unique_ptr<Node>> Node::Create(NodeOptions options) {
 }
 
 Status Node::Init() {
-  const std::string display =
-      options_.namespace_ == "/" ? options_.name : options_.namespace_.substr(1) + "." + options_.name;
+  const std::string display = options_.namespace_ == "/"
+                                  ? options_.name
+                                  : options_.namespace_.substr(1) + "." + options_.name;
   logger_ = Logger(display, logger_.level());
 
   std::string qos_file = options_.qos_file;
-  if (qos_file.empty() && std::getenv("SAVIOUR_QOS_FILE")) qos_file = std::getenv("SAVIOUR_QOS_FILE");
+  if (qos_file.empty() && std::getenv("SAVIOUR_QOS_FILE"))
+    qos_file = std::getenv("SAVIOUR_QOS_FILE");
   if (qos_file.empty()) {
     qos_ = &QosProfileSet::BuiltIn();
   } else {
@@ -112,8 +114,8 @@ Status Node::Init() {
   backend_ = backend.value();
   ParticipantOptions participant_options;
   participant_options.domain_id = options_.domain_id;
-  participant_options.name = options_.namespace_ == "/" ? options_.name
-                                                        : options_.namespace_ + "/" + options_.name;
+  participant_options.name =
+      options_.namespace_ == "/" ? options_.name : options_.namespace_ + "/" + options_.name;
   participant_options.on_discovery = options_.on_discovery;
   auto participant = backend_->CreateParticipant(participant_options);
   if (!participant.ok()) return participant.status();
@@ -125,8 +127,8 @@ Status Node::Init() {
   if (options_.use_sim_time) {
     auto clock = CreateSubscription<rosgraph_msgs::msg::Clock>(
         "/clock", "clock", [this](const rosgraph_msgs::msg::Clock& msg, const SampleInfo&) {
-          const int64_t ns = static_cast<int64_t>(msg.clock().sec()) * 1000000000LL +
-                             msg.clock().nanosec();
+          const int64_t ns =
+              static_cast<int64_t>(msg.clock().sec()) * 1000000000LL + msg.clock().nanosec();
           // Time only moves forward; a replayed or restarted clock is logged, not obeyed.
           if (ns < sim_time_ns_.load()) {
             logger_.Warn("/clock went back from {} to {} ns; ignored", sim_time_ns_.load(), ns);
@@ -220,9 +222,8 @@ EventCallback Node::EventSink(const std::string& topic,
   };
 }
 
-Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription,
-                    const std::string& topic, const QosSpec& spec,
-                    const SubscriptionOptions& options) {
+Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription, const std::string& topic,
+                    const QosSpec& spec, const SubscriptionOptions& options) {
   QosProfile qos;
   if (Status s = Prepare(topic, spec, &subscription->topic_, &qos); !s.ok()) return s;
   std::weak_ptr<Waitable> weak = subscription;
@@ -238,9 +239,9 @@ Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription,
   } else {
     on_data = [this, weak] { executor_->Notify(weak); };
   }
-  auto reader = participant_->CreateReader(DdsName(subscription->topic_), subscription->type_,
-                                           qos, std::move(on_data),
-                                           EventSink(subscription->topic_, subscription->counters_));
+  auto reader = participant_->CreateReader(
+      DdsName(subscription->topic_), subscription->type_, qos, std::move(on_data),
+      EventSink(subscription->topic_, subscription->counters_));
   if (!reader.ok()) return reader.status();
   subscription->reader_ = std::move(reader).value();
   return Status();
@@ -250,8 +251,8 @@ Result<std::shared_ptr<Subscription<SerializedSample>>> Node::CreateSerializedSu
     const std::string& topic, const TypeSupport& type, const QosSpec& qos,
     Subscription<SerializedSample>::Callback callback) {
   raw_types_.push_back(MakeSerializedTypeSupport(type));
-  auto subscription = std::make_shared<Subscription<SerializedSample>>("", raw_types_.back(),
-                                                                       std::move(callback));
+  auto subscription =
+      std::make_shared<Subscription<SerializedSample>>("", raw_types_.back(), std::move(callback));
   if (Status s = Attach(subscription, topic, qos); !s.ok()) return s;
   return subscription;
 }

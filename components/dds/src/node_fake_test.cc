@@ -32,8 +32,9 @@ TEST(NodeFakeTest, PublishSubscribeThroughTheExecutor) {
   auto listener = MakeNode("listener", 1, "/robot1");
   std::vector<double> received;
   auto sub = listener->CreateSubscription<geometry_msgs::msg::Twist>(
-      "cmd_vel", "command",
-      [&](const geometry_msgs::msg::Twist& t, const SampleInfo&) { received.push_back(t.linear().x()); });
+      "cmd_vel", "command", [&](const geometry_msgs::msg::Twist& t, const SampleInfo&) {
+        received.push_back(t.linear().x());
+      });
   ASSERT_TRUE(sub.ok());
   EXPECT_EQ(sub.value()->topic(), "/robot1/cmd_vel");
   auto pub = talker->CreatePublisher<geometry_msgs::msg::Twist>("cmd_vel", "command");
@@ -95,7 +96,8 @@ TEST(NodeFakeTest, UnknownProfileAndBadTopicAreErrors) {
   options.backend = "carrier_pigeon";
   auto node = Node::Create(options);
   ASSERT_FALSE(node.ok());
-  EXPECT_NE(node.status().message().find("unknown DDS backend 'carrier_pigeon'"), std::string::npos);
+  EXPECT_NE(node.status().message().find("unknown DDS backend 'carrier_pigeon'"),
+            std::string::npos);
 }
 
 TEST(NodeFakeTest, TimersFireOnTheExecutor) {

@@ -20,8 +20,8 @@ Status Parameters::LoadFile(const std::string& path, const std::string& node_nam
   } catch (const YAML::BadFile&) {
     return Status::Error(path + ": cannot open parameter file");
   } catch (const YAML::Exception& e) {
-    return Status::Error(path + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " +
-                         e.msg);
+    return Status::Error(path + ":" + std::to_string(e.mark.line + 1) +
+                         ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap()) return Status::Error(path + ": expected a mapping of parameters");
   // ROS 2 layout: {node: {ros__parameters: {...}}}, "/**" for every node.

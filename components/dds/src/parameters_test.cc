@@ -46,8 +46,8 @@ TEST(ParametersTest, PlainMappingAndErrors) {
 }
 
 TEST(ParametersTest, NodeArguments) {
-  const char* argv[] = {"prog", "--name", "slam", "--namespace", "/robot1", "--domain", "12",
-                        "-p", "rate_hz:=5", "--use-sim-time", "--log-level", "debug"};
+  const char* argv[] = {"prog", "--name", "slam",       "--namespace",    "/robot1",     "--domain",
+                        "12",   "-p",     "rate_hz:=5", "--use-sim-time", "--log-level", "debug"};
   auto options = ParseNodeArguments(12, argv, NodeOptions{});
   ASSERT_TRUE(options.ok()) << options.status().message();
   EXPECT_EQ(options->name, "slam");

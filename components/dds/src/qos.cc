@@ -137,8 +137,8 @@ Result<QosProfileSet> QosProfileSet::Parse(const std::string& yaml_text,
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {
-    return Status::Error(source + ":" + std::to_string(e.mark.line + 1) + ": not valid YAML: " +
-                         e.msg);
+    return Status::Error(source + ":" + std::to_string(e.mark.line + 1) +
+                         ": not valid YAML: " + e.msg);
   }
   if (!root.IsMap() || !root["profiles"] || !root["profiles"].IsMap()) {
     return Status::Error(source + ": expected a top-level 'profiles:' mapping");

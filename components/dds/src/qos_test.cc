@@ -41,7 +41,8 @@ TEST(QosTest, ParsesEveryKey) {
     liveliness: manual_by_topic
     liveliness_lease_s: 3
     heartbeat_period_s: 0.05
-)", "t.yaml");
+)",
+                                  "t.yaml");
   ASSERT_TRUE(set.ok()) << set.status().message();
   auto p = set->Get("p").value();
   EXPECT_EQ(p.reliability, QosProfile::Reliability::kBestEffort);

@@ -49,8 +49,8 @@ int main(int argc, char** argv) {
         std::perror(("saviour: cannot run " + program).c_str());
         return 1;
       }
-      std::cerr << "saviour: unknown command '" << command
-                << "' (built in: topic, interface; no " << program << ")\n";
+      std::cerr << "saviour: unknown command '" << command << "' (built in: topic, interface; no "
+                << program << ")\n";
       return 2;
     }
   }

@@ -163,8 +163,8 @@ int TopicList(const ListOptions& options) {
     std::cerr << "error: " << tool.status().message() << "\n";
     return 1;
   }
-  tool->node->executor().SpinUntil([] { return false; },
-                                   std::chrono::milliseconds(static_cast<int>(options.wait_s * 1000)));
+  tool->node->executor().SpinUntil(
+      [] { return false; }, std::chrono::milliseconds(static_cast<int>(options.wait_s * 1000)));
   for (const auto& [dds_topic, info] : tool->graph->Topics()) {
     const std::string name = dds::RosTopicName(dds_topic);
     if (name.rfind("ros_discovery_info", 0) == 0) continue;
@@ -211,7 +211,8 @@ int TopicEcho(const EchoOptions& options) {
     }
     if (type_name.empty()) {
       if (info.types.size() > 1) {
-        std::cerr << "error: " << topic.value() << " is published with several types; pass --type\n";
+        std::cerr << "error: " << topic.value()
+                  << " is published with several types; pass --type\n";
         return 1;
       }
       type_name = *info.types.begin();
@@ -278,8 +279,9 @@ int TopicEcho(const EchoOptions& options) {
   const auto remaining = options.timeout_s > 0
                              ? deadline - steady_clock::now()
                              : std::chrono::nanoseconds(std::chrono::hours(24 * 365));
-  node.executor().SpinUntil([&] { return options.count && received >= *options.count; },
-                            std::max<std::chrono::nanoseconds>(remaining, std::chrono::nanoseconds(0)));
+  node.executor().SpinUntil(
+      [&] { return options.count && received >= *options.count; },
+      std::max<std::chrono::nanoseconds>(remaining, std::chrono::nanoseconds(0)));
   subscription.value().reset();
   type.support->destroy(sample);
   if (options.count && received < *options.count) {
@@ -309,8 +311,8 @@ int TopicHz(const HzOptions& options) {
   }
   auto entry = dds::FindType(*info.types.begin());
   // Known types key correctly; an unknown one can only match unkeyed publishers.
-  const dds::TypeSupport raw = entry.ok() ? *entry.value()->support
-                                          : dds::MakeSerializedTypeSupport(*info.types.begin());
+  const dds::TypeSupport raw =
+      entry.ok() ? *entry.value()->support : dds::MakeSerializedTypeSupport(*info.types.begin());
   dds::QosProfile qos;
   qos.name = "hz";
   qos.reliability = info.any_reliable_writer ? dds::QosProfile::Reliability::kReliable
@@ -402,8 +404,9 @@ int TopicPub(const PubOptions& options) {
       return;
     }
     ++published;
-    std::cout << "publishing #" << published << ": " << type.to_json(sample.get()).dump(-1).substr(0, 200)
-              << "\n" << std::flush;
+    std::cout << "publishing #" << published << ": "
+              << type.to_json(sample.get()).dump(-1).substr(0, 200) << "\n"
+              << std::flush;
   };
   publish_once();
   auto timer = node.CreateTimer(

@@ -16,28 +16,28 @@ struct CommonOptions {
 
 struct ListOptions {
   CommonOptions common;
-  double wait_s = 2.0;     // discovery time before printing
+  double wait_s = 2.0;  // discovery time before printing
   bool show_types = false;
-  bool verbose = false;    // publisher/subscriber counts and QoS
+  bool verbose = false;  // publisher/subscriber counts and QoS
 };
 
 struct EchoOptions {
   CommonOptions common;
   std::string topic;
-  std::optional<int> count;   // stop after this many samples
-  bool json = false;          // one JSON object per line
-  bool raw = false;           // hex of the CDR payload
-  int truncate = 32;          // text mode: longest array printed in full
-  std::string type;           // skip type discovery
-  std::string qos;            // a profile name; default adapts to the publishers
-  double timeout_s = 0;       // give up after this long (0 = never)
+  std::optional<int> count;  // stop after this many samples
+  bool json = false;         // one JSON object per line
+  bool raw = false;          // hex of the CDR payload
+  int truncate = 32;         // text mode: longest array printed in full
+  std::string type;          // skip type discovery
+  std::string qos;           // a profile name; default adapts to the publishers
+  double timeout_s = 0;      // give up after this long (0 = never)
 };
 
 struct HzOptions {
   CommonOptions common;
   std::string topic;
   int window = 10000;
-  std::optional<int> reports; // stop after this many reports (one per second)
+  std::optional<int> reports;  // stop after this many reports (one per second)
   double timeout_s = 0;
 };
 
@@ -49,7 +49,7 @@ struct PubOptions {
   double rate_hz = 1.0;
   std::optional<int> count;
   std::string qos = "default";
-  int wait_matched = 0;       // wait until this many subscribers matched before publishing
+  int wait_matched = 0;  // wait until this many subscribers matched before publishing
 };
 
 int TopicList(const ListOptions& options);

@@ -21,7 +21,7 @@
 namespace saviour::dds {
 
 struct SampleInfo {
-  int64_t source_timestamp_ns = 0;     // writer's clock when written (Unix epoch)
+  int64_t source_timestamp_ns = 0;  // writer's clock when written (Unix epoch)
   std::array<uint8_t, 16> writer_guid{};
   std::array<uint8_t, 16> instance{};  // key hash; zero for unkeyed types
   uint64_t sequence_number = 0;        // per writer, starting at 1
@@ -64,9 +64,9 @@ class Reader {
 struct DiscoveredEndpoint {
   enum class Kind { kWriter, kReader };
   Kind kind;
-  bool alive = true;                 // false when it went away
-  std::string topic_name;            // DDS name, e.g. "rt/robot1/scan"
-  std::string type_name;             // DDS name, e.g. "sensor_msgs::msg::dds_::LaserScan_"
+  bool alive = true;       // false when it went away
+  std::string topic_name;  // DDS name, e.g. "rt/robot1/scan"
+  std::string type_name;   // DDS name, e.g. "sensor_msgs::msg::dds_::LaserScan_"
   std::array<uint8_t, 16> guid{};
   bool reliable = false;
   bool transient_local = false;

@@ -26,12 +26,12 @@ namespace saviour::dds {
 
 struct NodeOptions {
   std::string name;
-  std::string namespace_;           // "/robot1"
+  std::string namespace_;  // "/robot1"
   int domain_id = 0;
-  std::string backend;              // "" = $SAVIOUR_DDS or "fastdds"
-  std::string qos_file;             // "" = $SAVIOUR_QOS_FILE or the built-in profiles
+  std::string backend;   // "" = $SAVIOUR_DDS or "fastdds"
+  std::string qos_file;  // "" = $SAVIOUR_QOS_FILE or the built-in profiles
   Parameters parameters;
-  bool use_sim_time = false;        // timers and Now() follow /clock
+  bool use_sim_time = false;  // timers and Now() follow /clock
   std::optional<LogLevel> log_level;
   // Called on a backend thread for every endpoint discovered in the domain (tools).
   std::function<void(const DiscoveredEndpoint&)> on_discovery;
@@ -56,8 +56,8 @@ struct EndpointCounters {
 // what they discover).
 class QosSpec {
  public:
-  QosSpec(const char* profile) : name_(profile) {}          // NOLINT: implicit by design
-  QosSpec(std::string profile) : name_(std::move(profile)) {}  // NOLINT
+  QosSpec(const char* profile) : name_(profile) {}               // NOLINT: implicit by design
+  QosSpec(std::string profile) : name_(std::move(profile)) {}    // NOLINT
   QosSpec(QosProfile profile) : profile_(std::move(profile)) {}  // NOLINT
   const std::string& name() const { return profile_ ? profile_->name : name_; }
   const std::optional<QosProfile>& profile() const { return profile_; }

@@ -22,17 +22,17 @@ struct QosProfile {
   Reliability reliability = Reliability::kReliable;
   Durability durability = Durability::kVolatile;
   History history = History::kKeepLast;
-  int depth = 10;                           // samples per instance kept (keep_last)
-  std::optional<double> deadline_s;         // max period between samples of an instance
-  std::optional<double> lifespan_s;         // samples older than this are dropped
+  int depth = 10;                    // samples per instance kept (keep_last)
+  std::optional<double> deadline_s;  // max period between samples of an instance
+  std::optional<double> lifespan_s;  // samples older than this are dropped
   Liveliness liveliness = Liveliness::kAutomatic;
-  std::optional<double> liveliness_lease_s; // a writer not heard from for this long is dead
+  std::optional<double> liveliness_lease_s;  // a writer not heard from for this long is dead
   // Reliable-protocol tuning for lossy links (vendor-mapped; see docs/QOS.md).
   std::optional<double> heartbeat_period_s;
   // How long a reliable writer's Publish may block while its history is full of unacknowledged
   // samples before it fails (DDS max_blocking_time).
   double max_blocking_s = 0.1;
-  int max_samples = -1;                     // resource limit for keep_all; -1 = unlimited
+  int max_samples = -1;  // resource limit for keep_all; -1 = unlimited
 };
 
 class QosProfileSet {

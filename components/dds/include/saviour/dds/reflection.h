@@ -113,9 +113,8 @@ Status FromYamlAt(const YAML::Node& node, const std::string& path, T* value) {
     if (!node.IsMap()) return Status::Error(where + ": expected a mapping {field: value, ...}");
     // Reject unknown fields: a typo must not publish a default.
     std::vector<std::string> known;
-    MessageTraits<T>::Visit(*value, [&known](const char* name, const auto&) {
-      known.push_back(name);
-    });
+    MessageTraits<T>::Visit(*value,
+                            [&known](const char* name, const auto&) { known.push_back(name); });
     for (const auto& entry : node) {
       const std::string key = entry.first.Scalar();
       if (std::find(known.begin(), known.end(), key) == known.end()) {

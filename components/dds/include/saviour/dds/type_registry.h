@@ -18,8 +18,8 @@ namespace saviour::dds {
 
 struct TypeEntry {
   const TypeSupport* support;
-  std::string idl_path;        // "sensor_msgs/msg/LaserScan.idl", relative to idl/
-  const char* idl_text;        // the file's contents
+  std::string idl_path;  // "sensor_msgs/msg/LaserScan.idl", relative to idl/
+  const char* idl_text;  // the file's contents
   nlohmann::ordered_json (*to_json)(const void* sample);
   Status (*from_yaml)(const YAML::Node& node, void* sample);
 };
