@@ -1,0 +1,146 @@
+// SegmentSlam: the segment-based SLAM pipeline of the SBCe_Saviour 2011 TDP behind one call.
+// Each scan is split into segments, rotated (histogram of segment angle differences), shifted
+// (virtual-joint candidates scored by overlap) and refined against the nearby part of the
+// fused global segment map; keyframes form a pose graph whose loop closures (matches against
+// old parts of the map) remove drift and re-anchor the map.
+// Not thread-safe: call from one thread (the accessors included).
+#ifndef SAVIOUR_SLAM_SEGMENT_SLAM_H_
+#define SAVIOUR_SLAM_SEGMENT_SLAM_H_
+
+#include <string>
+#include <vector>
+
+#include "saviour/slam/line_extractor.h"
+#include "saviour/slam/pose_graph.h"
+#include "saviour/slam/pose_refiner.h"
+#include "saviour/slam/rotation_estimator.h"
+#include "saviour/slam/segment_map.h"
+#include "saviour/slam/translation_estimator.h"
+#include "saviour/slam/types.h"
+
+namespace saviour::slam {
+
+struct SegmentSlamOptions {
+  LineExtractorOptions line;
+  RotationEstimatorOptions rotation;
+  TranslationEstimatorOptions translation;
+  PoseRefinerOptions refiner;
+  SegmentMapOptions map;
+  PoseGraphOptions graph;
+
+  double submap_radius_m = 20.0;   // map segments this close to the prior are matched against
+  double keyframe_distance_m = 0.3;
+  double keyframe_angle_deg = 8.0;
+  double min_match_fraction = 0.25;  // else the scan is placed by odometry
+  double max_correction_m = 1.0;     // a match moving the prior farther is rejected
+  double max_correction_deg = 20.0;
+  // Relative-pose edge noise (1 sigma) between consecutive keyframes and for loop closures.
+  double edge_sigma_m = 0.03;
+  double edge_sigma_deg = 0.5;
+
+  bool loop_closure = true;
+  int loop_every_keyframes = 3;       // try a closure at most this often
+  int loop_min_keyframe_gap = 40;     // candidates are at least this many keyframes old
+  double loop_min_path_m = 8.0;       // and at least this far back along the path
+  double loop_search_radius_m = 4.0;  // candidate keyframes within this of the estimate
+  int loop_window_keyframes = 12;     // keyframes each side of the candidate form its map
+  double loop_rotation_window_deg = 12.0;
+  double loop_translation_radius_m = 2.5;
+  double loop_min_match_fraction = 0.55;
+  double loop_max_rms_m = 0.04;
+};
+
+// Returns options with the defaults above.
+SegmentSlamOptions CreateSegmentSlamOptions();
+
+// Wall-clock milliseconds spent per stage for one scan.
+struct StageTimings {
+  double extract_ms = 0.0;
+  double rotation_ms = 0.0;
+  double translation_ms = 0.0;
+  double refine_ms = 0.0;
+  double map_ms = 0.0;
+  double loop_ms = 0.0;
+  double total_ms = 0.0;
+};
+
+struct ScanResult {
+  bool matched = false;    // false: the pose is the odometry prediction (see `error`)
+  std::string error;       // why the scan was not matched
+  Pose2 pose;              // world_from_robot, as estimated now
+  bool keyframe = false;
+  bool loop_closed = false;   // a closure moved the trajectory and the map this call
+  std::vector<Segment> new_segments;  // world frame, added to the map by this call
+  StageTimings timings;
+};
+
+struct TrajectoryPoint {
+  double time_s = 0.0;
+  Pose2 pose;  // world_from_robot with every correction so far applied
+  bool matched = false;
+};
+
+class SegmentSlam {
+ public:
+  explicit SegmentSlam(const SegmentSlamOptions& options);
+
+  // Processes one scan taken at `odometry_pose` (odometry frame; only differences matter)
+  // at `time_s`. The first scan defines the world frame (it is placed at its odometry pose).
+  // Never throws: unusable scans are placed by odometry and reported in `error`.
+  ScanResult AddScan(const LaserScan& scan, const Pose2& odometry_pose, double time_s);
+
+  const SegmentMap& map() const { return map_; }
+  // Every scan so far, with the latest loop-closure corrections applied.
+  std::vector<TrajectoryPoint> Trajectory() const;
+  const std::vector<StageTimings>& timings() const { return timings_; }
+  int num_keyframes() const { return static_cast<int>(graph_.nodes().size()); }
+  int num_loop_closures() const { return loop_closures_; }
+  const SegmentSlamOptions& options() const { return options_; }
+
+ private:
+  struct Match {
+    bool ok = false;
+    Pose2 pose;
+    double match_fraction = 0.0;
+    double rms_m = 0.0;
+    bool degenerate = false;
+    std::string error;
+  };
+  // Rotation, translation and refinement of `extraction` against `reference` from `prior`.
+  Match MatchScan(const ExtractionResult& extraction, const std::vector<Segment>& reference,
+                  const Pose2& prior, const RotationEstimator& rotation,
+                  const TranslationEstimator& translation, StageTimings* timings) const;
+  bool TryLoopClosure(int keyframe, const ExtractionResult& extraction);
+  void AddKeyframe(const Pose2& pose, const ExtractionResult& extraction, ScanResult* result);
+
+  SegmentSlamOptions options_;
+  LineExtractor extractor_;
+  RotationEstimator rotation_;
+  TranslationEstimator translation_;
+  RotationEstimator loop_rotation_;
+  TranslationEstimator loop_translation_;
+  PoseRefiner refiner_;
+  SegmentMap map_;
+  PoseGraph graph_;
+
+  struct ScanRecord {
+    double time_s;
+    int anchor;          // keyframe the pose is stored relative to
+    Pose2 anchor_T_scan;
+    bool matched;
+  };
+  std::vector<ScanRecord> scans_;
+  std::vector<std::vector<Segment>> keyframe_segments_;  // robot frame
+  std::vector<double> keyframe_path_m_;                  // path length at each keyframe
+  std::vector<StageTimings> timings_;
+  bool initialized_ = false;
+  Pose2 last_pose_;
+  Pose2 last_odometry_;
+  double path_m_ = 0.0;
+  int keyframes_since_loop_try_ = 0;
+  int loop_closures_ = 0;
+};
+
+}  // namespace saviour::slam
+
+#endif  // SAVIOUR_SLAM_SEGMENT_SLAM_H_

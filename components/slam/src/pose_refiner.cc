@@ -1,0 +1,90 @@
+#include "saviour/slam/pose_refiner.h"
+
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+namespace saviour::slam {
+
+PoseRefinerOptions CreatePoseRefinerOptions() { return PoseRefinerOptions(); }
+
+RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
+                                 const SegmentIndex& reference, const Pose2& initial) const {
+  const PoseRefinerOptions& o = options_;
+  const std::vector<Segment>& segs = reference.segments();
+  RefineResult result;
+  result.pose = initial;
+  result.points = static_cast<int>(points.size());
+  const double sin_tol = std::sin(DegToRad(o.angle_tolerance_deg));
+  Pose2 pose = initial;
+
+  for (int it = 0; it < o.iterations; ++it) {
+    const double frac = o.iterations > 1 ? std::min(1.0, it / (0.5 * (o.iterations - 1))) : 1.0;
+    const double gate = o.initial_distance_m + frac * (o.final_distance_m - o.initial_distance_m);
+    const Eigen::Matrix2d rot = pose.rotation();
+    const Eigen::Vector2d trans = pose.translation();
+    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    int matches = 0;
+    double ss = 0.0;
+    for (const ScanPoint& sp : points) {
+      const Eigen::Vector2d rp = rot * sp.point;
+      const Eigen::Vector2d p = rp + trans;
+      const Eigen::Vector2d d = rot * sp.direction;
+      double best = gate;
+      int best_id = -1;
+      for (int id : reference.Near(p)) {
+        const Segment& s = segs[id];
+        const Eigen::Vector2d u = s.direction();
+        if (std::abs(u.x() * d.y() - u.y() * d.x()) > sin_tol) continue;
+        const Eigen::Vector2d ap = p - s.start;
+        const double t = ap.dot(u);
+        if (t < -o.overlap_margin_m || t > s.length() + o.overlap_margin_m) continue;
+        const double dist = std::abs(u.x() * ap.y() - u.y() * ap.x());
+        if (dist < best) {
+          best = dist;
+          best_id = id;
+        }
+      }
+      if (best_id < 0) continue;
+      const Segment& s = segs[best_id];
+      const Eigen::Vector2d n = s.normal();
+      const double r = n.dot(p - s.start);
+      const Eigen::Vector3d j(n.x(), n.y(), n.dot(Eigen::Vector2d(-rp.y(), rp.x())));
+      const double ar = std::abs(r);
+      const double w = ar <= o.huber_m ? 1.0 : o.huber_m / ar;
+      h += w * j * j.transpose();
+      g += w * r * j;
+      ss += r * r;
+      ++matches;
+    }
+    result.matches = matches;
+    if (matches < o.min_matches) {
+      result.ok = false;
+      result.pose = initial;
+      return result;
+    }
+    result.rms_m = std::sqrt(ss / matches);
+    result.information = h;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(h);
+    const Eigen::Vector3d lambda = es.eigenvalues();
+    const double lmax = lambda.maxCoeff();
+    Eigen::Vector3d dx = Eigen::Vector3d::Zero();
+    result.degenerate = false;
+    for (int k = 0; k < 3; ++k) {
+      if (lambda[k] <= o.degenerate_ratio * lmax || lambda[k] <= 1e-9) {
+        result.degenerate = true;
+        continue;
+      }
+      const Eigen::Vector3d v = es.eigenvectors().col(k);
+      dx -= (v.dot(g) / lambda[k]) * v;
+    }
+    pose = Pose2(pose.x + dx.x(), pose.y + dx.y(), NormalizeAngle(pose.theta + dx.z()));
+    if (dx.head<2>().norm() < 1e-5 && std::abs(dx.z()) < 1e-6 && frac >= 1.0) break;
+  }
+  result.ok = true;
+  result.pose = pose;
+  return result;
+}
+
+}  // namespace saviour::slam

@@ -1,0 +1,284 @@
+#include "saviour/slam/segment_slam.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "saviour/slam/segment_index.h"
+
+namespace saviour::slam {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double MsSince(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+std::vector<Segment> TransformAll(const Pose2& pose, const std::vector<Segment>& segs) {
+  std::vector<Segment> out;
+  out.reserve(segs.size());
+  for (const Segment& s : segs) out.push_back(TransformSegment(pose, s));
+  return out;
+}
+
+std::vector<ScanPoint> ScanPoints(const ExtractionResult& e) {
+  std::vector<ScanPoint> out;
+  out.reserve(e.points.size());
+  for (size_t i = 0; i < e.points.size(); ++i) {
+    out.push_back({e.points[i], e.segments[e.point_segment[i]].direction()});
+  }
+  return out;
+}
+
+Eigen::Matrix3d EdgeInformation(double sigma_m, double sigma_deg) {
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  info(0, 0) = info(1, 1) = 1.0 / (sigma_m * sigma_m);
+  const double sr = DegToRad(sigma_deg);
+  info(2, 2) = 1.0 / (sr * sr);
+  return info;
+}
+
+RotationEstimatorOptions LoopRotationOptions(const SegmentSlamOptions& o) {
+  RotationEstimatorOptions r = o.rotation;
+  r.search_window_deg = o.loop_rotation_window_deg;
+  r.proximity_scale_m = std::max(r.proximity_scale_m, o.loop_translation_radius_m);
+  return r;
+}
+
+TranslationEstimatorOptions LoopTranslationOptions(const SegmentSlamOptions& o) {
+  TranslationEstimatorOptions t = o.translation;
+  t.search_radius_m = o.loop_translation_radius_m;
+  return t;
+}
+
+}  // namespace
+
+SegmentSlamOptions CreateSegmentSlamOptions() { return SegmentSlamOptions(); }
+
+SegmentSlam::SegmentSlam(const SegmentSlamOptions& options)
+    : options_(options),
+      extractor_(options.line),
+      rotation_(options.rotation),
+      translation_(options.translation),
+      loop_rotation_(LoopRotationOptions(options)),
+      loop_translation_(LoopTranslationOptions(options)),
+      refiner_(options.refiner),
+      map_(options.map),
+      graph_(options.graph) {}
+
+SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
+                                          const std::vector<Segment>& reference,
+                                          const Pose2& prior, const RotationEstimator& rotation,
+                                          const TranslationEstimator& translation,
+                                          StageTimings* timings) const {
+  Match m;
+  m.pose = prior;
+  if (reference.empty()) {
+    m.error = "empty reference map";
+    return m;
+  }
+  auto t0 = Clock::now();
+  Pose2 pose = prior;
+  const RotationResult rot = rotation.Estimate(TransformAll(prior, extraction.segments), reference);
+  if (rot.ok) pose.theta = NormalizeAngle(pose.theta + rot.rotation_rad);
+  if (timings) timings->rotation_ms += MsSince(t0);
+
+  t0 = Clock::now();
+  const TranslationResult tr = translation.Estimate(TransformAll(pose, extraction.segments), reference);
+  pose.x += tr.translation.x();
+  pose.y += tr.translation.y();
+  if (timings) timings->translation_ms += MsSince(t0);
+
+  t0 = Clock::now();
+  const SegmentIndex index(reference, 0.5, options_.refiner.initial_distance_m + 0.05);
+  const std::vector<ScanPoint> points = ScanPoints(extraction);
+  const RefineResult rr = refiner_.Refine(points, index, pose);
+  if (timings) timings->refine_ms += MsSince(t0);
+  if (!rr.ok) {
+    m.error = "too few matched points";
+    return m;
+  }
+  m.match_fraction = rr.points > 0 ? static_cast<double>(rr.matches) / rr.points : 0.0;
+  m.rms_m = rr.rms_m;
+  m.degenerate = rr.degenerate;
+  if (m.match_fraction < options_.min_match_fraction) {
+    m.error = "match fraction too low";
+    return m;
+  }
+  const double dist = (rr.pose.translation() - prior.translation()).norm();
+  const double dth = std::abs(NormalizeAngle(rr.pose.theta - prior.theta));
+  if (dist > options_.max_correction_m || dth > DegToRad(options_.max_correction_deg)) {
+    m.error = "correction too large";
+    return m;
+  }
+  m.ok = true;
+  m.pose = rr.pose;
+  return m;
+}
+
+void SegmentSlam::AddKeyframe(const Pose2& pose, const ExtractionResult& extraction,
+                              ScanResult* result) {
+  const int id = graph_.AddNode(pose);
+  if (id > 0) {
+    PoseGraphEdge e;
+    e.from = id - 1;
+    e.to = id;
+    e.from_T_to = graph_.nodes()[id - 1].inverse() * pose;
+    e.information = EdgeInformation(options_.edge_sigma_m, options_.edge_sigma_deg);
+    graph_.AddEdge(e);
+  }
+  keyframe_segments_.push_back(extraction.segments);
+  keyframe_path_m_.push_back(path_m_);
+  for (const Segment& s : extraction.segments) {
+    const Segment w = TransformSegment(pose, s);
+    map_.Insert(w, id);
+    result->new_segments.push_back(w);
+  }
+  result->keyframe = true;
+}
+
+bool SegmentSlam::TryLoopClosure(int k, const ExtractionResult& extraction) {
+  const SegmentSlamOptions& o = options_;
+  const std::vector<Pose2>& nodes = graph_.nodes();
+  const Pose2 current = nodes[k];
+  int best = -1;
+  double best_d = o.loop_search_radius_m;
+  for (int i = 0; i + o.loop_min_keyframe_gap <= k; ++i) {
+    if (keyframe_path_m_[k] - keyframe_path_m_[i] < o.loop_min_path_m) continue;
+    const double d = (nodes[i].translation() - current.translation()).norm();
+    if (d < best_d) {
+      best_d = d;
+      best = i;
+    }
+  }
+  if (best < 0) return false;
+  // The candidate's neighbourhood, as it was mapped back then.
+  std::vector<Segment> reference;
+  const int lo = std::max(0, best - o.loop_window_keyframes);
+  const int hi = std::min(k - o.loop_min_keyframe_gap, best + o.loop_window_keyframes);
+  for (int i = lo; i <= hi; ++i) {
+    for (const Segment& s : keyframe_segments_[i]) {
+      reference.push_back(TransformSegment(nodes[i], s));
+    }
+  }
+  const Match m = MatchScan(extraction, reference, current, loop_rotation_, loop_translation_,
+                            nullptr);
+  if (!m.ok || m.degenerate || m.match_fraction < o.loop_min_match_fraction ||
+      m.rms_m > o.loop_max_rms_m) {
+    return false;
+  }
+  const double shift = (m.pose.translation() - current.translation()).norm();
+  if (shift < 0.01 && std::abs(NormalizeAngle(m.pose.theta - current.theta)) < DegToRad(0.1)) {
+    return false;  // already consistent; nothing to correct
+  }
+  PoseGraphEdge e;
+  e.from = best;
+  e.to = k;
+  e.from_T_to = nodes[best].inverse() * m.pose;
+  e.information = EdgeInformation(o.edge_sigma_m, o.edge_sigma_deg);
+  e.loop = true;
+  const std::vector<Pose2> before = graph_.nodes();
+  graph_.AddEdge(e);
+  graph_.Optimize();
+  std::vector<Pose2> correction(before.size());
+  for (size_t i = 0; i < before.size(); ++i) {
+    correction[i] = graph_.nodes()[i] * before[i].inverse();
+  }
+  map_.Reanchor(correction);
+  ++loop_closures_;
+  return true;
+}
+
+ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, double time_s) {
+  const auto t_start = Clock::now();
+  ScanResult result;
+  auto t0 = Clock::now();
+  const ExtractionResult extraction = extractor_.Extract(scan);
+  result.timings.extract_ms = MsSince(t0);
+
+  Pose2 prior = odometry;
+  if (initialized_) {
+    const Pose2 delta = last_odometry_.inverse() * odometry;
+    prior = last_pose_ * delta;
+    path_m_ += delta.translation().norm();
+  }
+  last_odometry_ = odometry;
+
+  Pose2 pose = prior;
+  if (!extraction.ok) {
+    result.error = "scan rejected: " + extraction.error;
+  } else if (!initialized_) {
+    result.matched = true;
+  } else {
+    const std::vector<Segment> submap =
+        map_.Query(prior.translation(), options_.submap_radius_m);
+    const Match m = MatchScan(extraction, submap, prior, rotation_, translation_, &result.timings);
+    if (m.ok) {
+      pose = m.pose;
+      result.matched = true;
+    } else {
+      result.error = "not matched: " + m.error;
+    }
+  }
+
+  t0 = Clock::now();
+  bool make_keyframe = false;
+  if (extraction.ok) {
+    if (graph_.nodes().empty()) {
+      make_keyframe = true;
+    } else if (result.matched) {
+      const Pose2 rel = graph_.nodes().back().inverse() * pose;
+      make_keyframe = rel.translation().norm() >= options_.keyframe_distance_m ||
+                      std::abs(rel.theta) >= DegToRad(options_.keyframe_angle_deg);
+    }
+  }
+  if (make_keyframe) AddKeyframe(pose, extraction, &result);
+  result.timings.map_ms = MsSince(t0);
+
+  if (make_keyframe && options_.loop_closure) {
+    t0 = Clock::now();
+    const int k = static_cast<int>(graph_.nodes().size()) - 1;
+    if (++keyframes_since_loop_try_ >= options_.loop_every_keyframes) {
+      keyframes_since_loop_try_ = 0;
+      if (TryLoopClosure(k, extraction)) {
+        result.loop_closed = true;
+        pose = graph_.nodes()[k];
+      }
+    }
+    result.timings.loop_ms = MsSince(t0);
+  }
+
+  initialized_ = true;
+  last_pose_ = pose;
+  result.pose = pose;
+  ScanRecord rec;
+  rec.time_s = time_s;
+  rec.matched = result.matched;
+  if (graph_.nodes().empty()) {
+    rec.anchor = -1;
+    rec.anchor_T_scan = pose;
+  } else {
+    rec.anchor = static_cast<int>(graph_.nodes().size()) - 1;
+    rec.anchor_T_scan = graph_.nodes().back().inverse() * pose;
+  }
+  scans_.push_back(rec);
+  result.timings.total_ms = MsSince(t_start);
+  timings_.push_back(result.timings);
+  return result;
+}
+
+std::vector<TrajectoryPoint> SegmentSlam::Trajectory() const {
+  std::vector<TrajectoryPoint> out;
+  out.reserve(scans_.size());
+  for (const ScanRecord& r : scans_) {
+    TrajectoryPoint p;
+    p.time_s = r.time_s;
+    p.matched = r.matched;
+    p.pose = r.anchor >= 0 ? graph_.nodes()[r.anchor] * r.anchor_T_scan : r.anchor_T_scan;
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace saviour::slam
