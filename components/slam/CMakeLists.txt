@@ -17,3 +17,8 @@ saviour_library(saviour_slam
 saviour_executable(saviour-slam
   SRCS tools/slam_main.cc
   DEPS saviour_slam CLI11::CLI11)
+
+saviour_test(slam_test
+  SRCS
+    src/pose_refiner_test.cc
+  DEPS saviour_slam)

@@ -18,6 +18,13 @@ struct RunningFit {
     syy += p.y() * p.y();
   }
   void Clear() { *this = RunningFit(); }
+  // |cos| of the angle between a beam direction and the line normal (needs n >= 2).
+  double CosIncidence(const Eigen::Vector2d& beam) const {
+    const double cx = sx / n, cy = sy / n;
+    const double cxx = sxx / n - cx * cx, cxy = sxy / n - cx * cy, cyy = syy / n - cy * cy;
+    const double phi = 0.5 * std::atan2(2.0 * cxy, cxx - cyy);
+    return std::abs(-std::sin(phi) * beam.x() + std::cos(phi) * beam.y());
+  }
   // Orthogonal distance of p to the current best line (needs n >= 2).
   double Distance(const Eigen::Vector2d& p) const {
     const double cx = sx / n, cy = sy / n;
@@ -85,6 +92,7 @@ ExtractionResult LineExtractor::Extract(const LaserScan& scan) const {
     beams.push_back(static_cast<int>(i));
   }
   result.valid_beams = static_cast<int>(pts.size());
+  result.valid_points = pts;
   if (result.valid_beams < o.min_valid_points) {
     result.error = "too few valid beams (" + std::to_string(result.valid_beams) + " < " +
                    std::to_string(o.min_valid_points) + ")";
@@ -118,15 +126,24 @@ ExtractionResult LineExtractor::Extract(const LaserScan& scan) const {
     const double gap = (pts[i] - pts[i - 1]).norm();
     const int beam_step = beams[i] - beams[i - 1];
     const double expected = ranges[i] * inc * beam_step;
-    const double gap_full = std::max(o.min_gap_m, o.gap_factor * expected);
-    bool accept = std::abs(ranges[i] - ranges[i - 1]) <= o.max_range_jump_m + 2.0 * expected;
-    if (accept) {
-      double membership = Falling(gap, gap_full, 2.0 * gap_full);
-      if (fit.n >= 2) {
-        const double tol = o.line_distance_m + o.line_distance_per_m * ranges[i];
-        membership *= Falling(fit.Distance(pts[i]), tol, 2.0 * tol);
-      }
+    bool accept;
+    if (fit.n >= 3) {
+      // On an established line the spacing grows as the beams graze it: allow for incidence.
+      const double tol = o.line_distance_m + o.line_distance_per_m * ranges[i];
+      const Eigen::Vector2d beam = pts[i] / ranges[i];
+      const double cos_inc = std::max(0.15, fit.CosIncidence(beam));
+      const double gap_full = std::max(o.min_gap_m, o.gap_factor * expected / cos_inc);
+      const double membership = Falling(gap, gap_full, 2.0 * gap_full) *
+                                Falling(fit.Distance(pts[i]), tol, 2.0 * tol);
       accept = membership >= o.accept_membership;
+    } else {
+      const double gap_full = std::max(o.min_gap_m, o.gap_factor * expected);
+      accept = std::abs(ranges[i] - ranges[i - 1]) <= o.max_range_jump_m + 2.0 * expected &&
+               Falling(gap, gap_full, 2.0 * gap_full) >= o.accept_membership;
+      if (accept && fit.n >= 2) {
+        const double tol = o.line_distance_m + o.line_distance_per_m * ranges[i];
+        accept = Falling(fit.Distance(pts[i]), tol, 2.0 * tol) >= o.accept_membership;
+      }
     }
     if (accept) {
       fit.Add(pts[i]);

@@ -27,16 +27,18 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
     Eigen::Vector3d g = Eigen::Vector3d::Zero();
     int matches = 0;
     double ss = 0.0;
+    double range2 = 0.0;
     for (const ScanPoint& sp : points) {
       const Eigen::Vector2d rp = rot * sp.point;
       const Eigen::Vector2d p = rp + trans;
       const Eigen::Vector2d d = rot * sp.direction;
+      const bool has_dir = sp.direction.squaredNorm() > 0.25;
       double best = gate;
       int best_id = -1;
       for (int id : reference.Near(p)) {
         const Segment& s = segs[id];
         const Eigen::Vector2d u = s.direction();
-        if (std::abs(u.x() * d.y() - u.y() * d.x()) > sin_tol) continue;
+        if (has_dir && std::abs(u.x() * d.y() - u.y() * d.x()) > sin_tol) continue;
         const Eigen::Vector2d ap = p - s.start;
         const double t = ap.dot(u);
         if (t < -o.overlap_margin_m || t > s.length() + o.overlap_margin_m) continue;
@@ -56,6 +58,7 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
       h += w * j * j.transpose();
       g += w * r * j;
       ss += r * r;
+      range2 += rp.squaredNorm();
       ++matches;
     }
     result.matches = matches;
@@ -66,10 +69,16 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
     }
     result.rms_m = std::sqrt(ss / matches);
     result.information = h;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(h);
+    // Observability is judged with theta scaled by the rms point range, so that metres and
+    // radians-times-lever-arm compare: in a corridor the along-axis eigenvalue is ~0.
+    const double lever = std::max(0.5, std::sqrt(range2 / matches));
+    const Eigen::Vector3d scale(1.0, 1.0, 1.0 / lever);
+    const Eigen::Matrix3d hs = scale.asDiagonal() * h * scale.asDiagonal();
+    const Eigen::Vector3d gs = scale.asDiagonal() * g;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(hs);
     const Eigen::Vector3d lambda = es.eigenvalues();
     const double lmax = lambda.maxCoeff();
-    Eigen::Vector3d dx = Eigen::Vector3d::Zero();
+    Eigen::Vector3d dxs = Eigen::Vector3d::Zero();
     result.degenerate = false;
     for (int k = 0; k < 3; ++k) {
       if (lambda[k] <= o.degenerate_ratio * lmax || lambda[k] <= 1e-9) {
@@ -77,8 +86,9 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
         continue;
       }
       const Eigen::Vector3d v = es.eigenvectors().col(k);
-      dx -= (v.dot(g) / lambda[k]) * v;
+      dxs -= (v.dot(gs) / lambda[k]) * v;
     }
+    const Eigen::Vector3d dx = scale.asDiagonal() * dxs;
     pose = Pose2(pose.x + dx.x(), pose.y + dx.y(), NormalizeAngle(pose.theta + dx.z()));
     if (dx.head<2>().norm() < 1e-5 && std::abs(dx.z()) < 1e-6 && frac >= 1.0) break;
   }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "saviour/slam/segment_index.h"
 
@@ -22,8 +24,19 @@ std::vector<Segment> TransformAll(const Pose2& pose, const std::vector<Segment>&
   return out;
 }
 
-std::vector<ScanPoint> ScanPoints(const ExtractionResult& e) {
+std::vector<ScanPoint> ScanPoints(const ExtractionResult& e, bool all_points) {
   std::vector<ScanPoint> out;
+  if (all_points) {
+    // Every valid beam; those on a segment carry its direction for the association test.
+    out.reserve(e.valid_points.size());
+    for (const Eigen::Vector2d& p : e.valid_points) out.push_back({p, Eigen::Vector2d::Zero()});
+    // Segment points are a subsequence of the valid points, in the same order.
+    for (size_t i = 0, j = 0; i < e.points.size(); ++i) {
+      while (j < out.size() && out[j].point != e.points[i]) ++j;
+      if (j < out.size()) out[j].direction = e.segments[e.point_segment[i]].direction();
+    }
+    return out;
+  }
   out.reserve(e.points.size());
   for (size_t i = 0; i < e.points.size(); ++i) {
     out.push_back({e.points[i], e.segments[e.point_segment[i]].direction()});
@@ -65,7 +78,8 @@ SegmentSlam::SegmentSlam(const SegmentSlamOptions& options)
       loop_translation_(LoopTranslationOptions(options)),
       refiner_(options.refiner),
       map_(options.map),
-      graph_(options.graph) {}
+      graph_(options.graph),
+      debug_(std::getenv("SAVIOUR_SLAM_DEBUG") != nullptr) {}
 
 SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
                                           const std::vector<Segment>& reference,
@@ -92,9 +106,22 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
 
   t0 = Clock::now();
   const SegmentIndex index(reference, 0.5, options_.refiner.initial_distance_m + 0.05);
-  const std::vector<ScanPoint> points = ScanPoints(extraction);
-  const RefineResult rr = refiner_.Refine(points, index, pose);
+  const std::vector<ScanPoint> points = ScanPoints(extraction, options_.refine_all_points);
+  // Two starts: the rotation/translation detection result and the plain prior. The detectors
+  // can lock onto a wrong peak when a scan has few segments; keep whichever aligns more points.
+  RefineResult rr = refiner_.Refine(points, index, pose);
+  const bool moved = (pose.translation() - prior.translation()).norm() > 0.01 ||
+                     std::abs(NormalizeAngle(pose.theta - prior.theta)) > DegToRad(0.2);
+  if (moved) {
+    const RefineResult from_prior = refiner_.Refine(points, index, prior);
+    if (from_prior.ok && (!rr.ok || from_prior.matches > rr.matches ||
+                          (from_prior.matches == rr.matches && from_prior.rms_m < rr.rms_m))) {
+      rr = from_prior;
+    }
+  }
   if (timings) timings->refine_ms += MsSince(t0);
+  m.rotation_rad = NormalizeAngle(pose.theta - prior.theta);
+  m.translation = tr.translation;
   if (!rr.ok) {
     m.error = "too few matched points";
     return m;
@@ -196,6 +223,7 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
   auto t0 = Clock::now();
   const ExtractionResult extraction = extractor_.Extract(scan);
   result.timings.extract_ms = MsSince(t0);
+  result.num_segments = static_cast<int>(extraction.segments.size());
 
   Pose2 prior = odometry;
   if (initialized_) {
@@ -211,9 +239,27 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
   } else if (!initialized_) {
     result.matched = true;
   } else {
-    const std::vector<Segment> submap =
-        map_.Query(prior.translation(), options_.submap_radius_m);
+    std::vector<Segment> submap;
+    if (options_.recent_keyframes > 0) {
+      const int n = static_cast<int>(keyframe_segments_.size());
+      for (int i = std::max(0, n - options_.recent_keyframes); i < n; ++i) {
+        for (const Segment& s : keyframe_segments_[i]) {
+          submap.push_back(TransformSegment(graph_.nodes()[i], s));
+        }
+      }
+    } else {
+      submap = map_.Query(prior.translation(), options_.submap_radius_m);
+    }
     const Match m = MatchScan(extraction, submap, prior, rotation_, translation_, &result.timings);
+    result.match_fraction = m.match_fraction;
+    result.match_rms_m = m.rms_m;
+    result.degenerate = m.degenerate;
+    if (debug_) {
+      std::fprintf(stderr, "scan %zu segs %zu submap %zu rot %.2f tr %.3f %.3f frac %.2f rms %.3f deg %d %s\n",
+                   scans_.size(), extraction.segments.size(), submap.size(),
+                   RadToDeg(m.rotation_rad), m.translation.x(), m.translation.y(),
+                   m.match_fraction, m.rms_m, m.degenerate ? 1 : 0, m.error.c_str());
+    }
     if (m.ok) {
       pose = m.pose;
       result.matched = true;

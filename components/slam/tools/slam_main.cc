@@ -1,6 +1,7 @@
 // saviour-slam: runs the segment SLAM library over a CARMEN log and writes a TUM trajectory.
 //   saviour-slam run --carmen IN.clf --out OUT.tum [--timing]
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -33,6 +34,8 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
 
   SegmentSlamOptions options = CreateSegmentSlamOptions();
   options.loop_closure = loop_closure;
+  if (const char* v = std::getenv("SLAM_ALLPTS")) options.refine_all_points = std::atoi(v) != 0;
+  if (const char* v = std::getenv("SLAM_RECENT")) options.recent_keyframes = std::atoi(v);
   SegmentSlam slam(options);
   std::vector<Pose2> online;
   int unmatched = 0;

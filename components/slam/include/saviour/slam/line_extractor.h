@@ -45,6 +45,7 @@ struct ExtractionResult {
   std::vector<Segment> segments;        // robot frame
   std::vector<Eigen::Vector2d> points;  // robot-frame points that support a segment
   std::vector<int> point_segment;       // index into segments for each entry of points
+  std::vector<Eigen::Vector2d> valid_points;  // every valid beam's point, robot frame
   int valid_beams = 0;
 };
 

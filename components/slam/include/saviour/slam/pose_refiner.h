@@ -30,7 +30,8 @@ struct PoseRefinerOptions {
 
 PoseRefinerOptions CreatePoseRefinerOptions();
 
-// A scan point with the direction of the segment it belongs to, both in the robot frame.
+// A scan point with the direction of the segment it belongs to, both in the robot frame. A
+// zero direction means the point is on no segment: only distance and overlap gate it.
 struct ScanPoint {
   Eigen::Vector2d point;
   Eigen::Vector2d direction;

@@ -29,6 +29,11 @@ struct SegmentSlamOptions {
   PoseGraphOptions graph;
 
   double submap_radius_m = 20.0;   // map segments this close to the prior are matched against
+  // > 0: match against the raw segments of this many latest keyframes instead of the fused
+  // map (an experiment switch).
+  int recent_keyframes = 0;
+  // The adjustment aligns every valid beam (not only segment points) to the map segments.
+  bool refine_all_points = true;
   double keyframe_distance_m = 0.3;
   double keyframe_angle_deg = 8.0;
   double min_match_fraction = 0.25;  // else the scan is placed by odometry
@@ -71,6 +76,10 @@ struct ScanResult {
   bool keyframe = false;
   bool loop_closed = false;   // a closure moved the trajectory and the map this call
   std::vector<Segment> new_segments;  // world frame, added to the map by this call
+  int num_segments = 0;         // extracted from the scan
+  double match_fraction = 0.0;  // scan points matched to the map
+  double match_rms_m = 0.0;
+  bool degenerate = false;      // the match left a direction to odometry (e.g. a corridor)
   StageTimings timings;
 };
 
@@ -104,6 +113,8 @@ class SegmentSlam {
     double match_fraction = 0.0;
     double rms_m = 0.0;
     bool degenerate = false;
+    double rotation_rad = 0.0;
+    Eigen::Vector2d translation = Eigen::Vector2d::Zero();
     std::string error;
   };
   // Rotation, translation and refinement of `extraction` against `reference` from `prior`.
@@ -139,6 +150,7 @@ class SegmentSlam {
   double path_m_ = 0.0;
   int keyframes_since_loop_try_ = 0;
   int loop_closures_ = 0;
+  bool debug_ = false;  // SAVIOUR_SLAM_DEBUG set: per-scan diagnostics on stderr
 };
 
 }  // namespace saviour::slam
