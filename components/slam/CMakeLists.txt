@@ -3,6 +3,7 @@ saviour_library(saviour_slam
   SRCS
     src/carmen_reader.cc
     src/line_extractor.cc
+    src/odometry_calibrator.cc
     src/pose_graph.cc
     src/pose_refiner.cc
     src/rotation_estimator.cc

@@ -79,6 +79,7 @@ SegmentSlam::SegmentSlam(const SegmentSlamOptions& options)
       refiner_(options.refiner),
       map_(options.map),
       graph_(options.graph),
+      calibrator_(options.odometry),
       debug_(std::getenv("SAVIOUR_SLAM_DEBUG") != nullptr) {}
 
 SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
@@ -99,7 +100,19 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   if (timings) timings->rotation_ms += MsSince(t0);
 
   t0 = Clock::now();
-  const TranslationResult tr = translation.Estimate(TransformAll(pose, extraction.segments), reference);
+  const std::vector<Segment> placed = TransformAll(pose, extraction.segments);
+  // Only reference segments near the placed scan can form matching joints.
+  std::vector<Segment> nearby;
+  const double reach = translation.options().search_radius_m + 0.6;
+  for (const Segment& r : reference) {
+    for (const Segment& c : placed) {
+      if (PointToSegmentDistance(c.midpoint(), r.start, r.end) <= reach + 0.5 * c.length()) {
+        nearby.push_back(r);
+        break;
+      }
+    }
+  }
+  const TranslationResult tr = translation.Estimate(placed, nearby);
   pose.x += tr.translation.x();
   pose.y += tr.translation.y();
   if (timings) timings->translation_ms += MsSince(t0);
@@ -109,15 +122,14 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   const std::vector<ScanPoint> points = ScanPoints(extraction, options_.refine_all_points);
   // Two starts: the rotation/translation detection result and the plain prior. The detectors
   // can lock onto a wrong peak when a scan has few segments; keep whichever aligns more points.
-  RefineResult rr = refiner_.Refine(points, index, pose);
+  // The prior start wins unless the detected start aligns clearly more points: odometry
+  // over one step is rarely far off, while a wrong joint pair can look plausible.
+  RefineResult rr = refiner_.Refine(points, index, prior);
   const bool moved = (pose.translation() - prior.translation()).norm() > 0.01 ||
                      std::abs(NormalizeAngle(pose.theta - prior.theta)) > DegToRad(0.2);
   if (moved) {
-    const RefineResult from_prior = refiner_.Refine(points, index, prior);
-    if (from_prior.ok && (!rr.ok || from_prior.matches > rr.matches ||
-                          (from_prior.matches == rr.matches && from_prior.rms_m < rr.rms_m))) {
-      rr = from_prior;
-    }
+    const RefineResult detected = refiner_.Refine(points, index, pose);
+    if (detected.ok && (!rr.ok || detected.matches > 1.1 * rr.matches + 5)) rr = detected;
   }
   if (timings) timings->refine_ms += MsSince(t0);
   m.rotation_rad = NormalizeAngle(pose.theta - prior.theta);
@@ -196,8 +208,9 @@ bool SegmentSlam::TryLoopClosure(int k, const ExtractionResult& extraction) {
     return false;
   }
   const double shift = (m.pose.translation() - current.translation()).norm();
-  if (shift < 0.01 && std::abs(NormalizeAngle(m.pose.theta - current.theta)) < DegToRad(0.1)) {
-    return false;  // already consistent; nothing to correct
+  if (shift < o.loop_min_correction_m &&
+      std::abs(NormalizeAngle(m.pose.theta - current.theta)) < DegToRad(o.loop_min_correction_deg)) {
+    return false;  // already consistent: local matching against the map holds it
   }
   PoseGraphEdge e;
   e.from = best;
@@ -226,10 +239,12 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
   result.num_segments = static_cast<int>(extraction.segments.size());
 
   Pose2 prior = odometry;
+  Pose2 odometry_delta;
   if (initialized_) {
-    const Pose2 delta = last_odometry_.inverse() * odometry;
-    prior = last_pose_ * delta;
-    path_m_ += delta.translation().norm();
+    odometry_delta = last_odometry_.inverse() * odometry;
+    prior = last_pose_ * (options_.calibrate_odometry ? calibrator_.Correct(odometry_delta)
+                                                      : odometry_delta);
+    path_m_ += odometry_delta.translation().norm();
   }
   last_odometry_ = odometry;
 
@@ -263,6 +278,7 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
     if (m.ok) {
       pose = m.pose;
       result.matched = true;
+      if (!m.degenerate) calibrator_.AddSample(odometry_delta, last_pose_.inverse() * pose);
     } else {
       result.error = "not matched: " + m.error;
     }
@@ -273,7 +289,9 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
   if (extraction.ok) {
     if (graph_.nodes().empty()) {
       make_keyframe = true;
-    } else if (result.matched) {
+    } else {
+      // Unmatched scans still extend the map (placed by odometry), or a stretch the map does
+      // not cover could never be matched again.
       const Pose2 rel = graph_.nodes().back().inverse() * pose;
       make_keyframe = rel.translation().norm() >= options_.keyframe_distance_m ||
                       std::abs(rel.theta) >= DegToRad(options_.keyframe_angle_deg);

@@ -144,16 +144,19 @@ TranslationResult TranslationEstimator::Estimate(const std::vector<Segment>& cur
   result.num_candidates = static_cast<int>(candidates.size());
   if (candidates.empty()) return result;
   result.used_joints = true;
+  // Shifts far from the prior must earn it: the score loses shift_penalty of the overlap per
+  // metre of shift, and a shift has to beat the prior's overlap by a margin.
+  double best_score = result.prior_fitness;
   for (const Eigen::Vector2d& t : candidates) {
     const double f = FitnessWithPairs(current, reference, pairs, t, o.fitness_distance_m);
-    if (f > result.fitness) {
+    const double score = f * (1.0 - o.shift_penalty_per_m * t.norm());
+    if (score > best_score) {
+      best_score = score;
       result.fitness = f;
       result.translation = t;
     }
   }
-  // Keep the prior unless a shift is clearly better: joints are only as good as the segment
-  // ends, while the prior is what the refiner starts from anyway.
-  if (result.fitness <= 1.02 * result.prior_fitness) {
+  if (result.fitness < o.min_gain * result.prior_fitness + o.min_gain_m) {
     result.fitness = result.prior_fitness;
     result.translation.setZero();
   }

@@ -17,8 +17,80 @@ namespace {
 
 using namespace saviour::slam;
 
+// Applies `name=value` overrides to the options; returns false on an unknown name.
+bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
+  const size_t eq = kv.find('=');
+  if (eq == std::string::npos) return false;
+  const std::string k = kv.substr(0, eq);
+  const double v = std::atof(kv.c_str() + eq + 1);
+  struct Entry {
+    const char* name;
+    double* field;
+  };
+  const Entry doubles[] = {
+      {"submap_radius_m", &o->submap_radius_m},
+      {"keyframe_distance_m", &o->keyframe_distance_m},
+      {"keyframe_angle_deg", &o->keyframe_angle_deg},
+      {"min_match_fraction", &o->min_match_fraction},
+      {"edge_sigma_m", &o->edge_sigma_m},
+      {"edge_sigma_deg", &o->edge_sigma_deg},
+      {"loop_search_radius_m", &o->loop_search_radius_m},
+      {"loop_min_path_m", &o->loop_min_path_m},
+      {"loop_min_match_fraction", &o->loop_min_match_fraction},
+      {"loop_max_rms_m", &o->loop_max_rms_m},
+      {"loop_translation_radius_m", &o->loop_translation_radius_m},
+      {"loop_rotation_window_deg", &o->loop_rotation_window_deg},
+      {"loop_min_correction_m", &o->loop_min_correction_m},
+      {"loop_min_correction_deg", &o->loop_min_correction_deg},
+      {"line.line_distance_m", &o->line.line_distance_m},
+      {"line.min_length_m", &o->line.min_length_m},
+      {"line.max_rms_m", &o->line.max_rms_m},
+      {"line.gap_factor", &o->line.gap_factor},
+      {"line.max_range_m", &o->line.max_range_m},
+      {"rotation.search_window_deg", &o->rotation.search_window_deg},
+      {"rotation.prior_sigma_deg", &o->rotation.prior_sigma_deg},
+      {"rotation.proximity_scale_m", &o->rotation.proximity_scale_m},
+      {"translation.search_radius_m", &o->translation.search_radius_m},
+      {"refiner.final_distance_m", &o->refiner.final_distance_m},
+      {"refiner.initial_distance_m", &o->refiner.initial_distance_m},
+      {"refiner.huber_m", &o->refiner.huber_m},
+      {"refiner.angle_tolerance_deg", &o->refiner.angle_tolerance_deg},
+      {"refiner.degenerate_ratio", &o->refiner.degenerate_ratio},
+      {"map.fuse_angle_deg", &o->map.fuse_angle_deg},
+      {"map.fuse_distance_m", &o->map.fuse_distance_m},
+      {"map.fuse_gap_m", &o->map.fuse_gap_m},
+      {"map.max_fused_weight", &o->map.max_fused_weight},
+  };
+  for (const Entry& e : doubles) {
+    if (k == e.name) {
+      *e.field = v;
+      return true;
+    }
+  }
+  const struct {
+    const char* name;
+    int* field;
+  } ints[] = {{"loop_every_keyframes", &o->loop_every_keyframes},
+              {"loop_min_keyframe_gap", &o->loop_min_keyframe_gap},
+              {"loop_window_keyframes", &o->loop_window_keyframes},
+              {"recent_keyframes", &o->recent_keyframes},
+              {"refiner.iterations", &o->refiner.iterations},
+              {"line.min_points", &o->line.min_points}};
+  for (const auto& e : ints) {
+    if (k == e.name) {
+      *e.field = static_cast<int>(v);
+      return true;
+    }
+  }
+  if (k == "refine_all_points") {
+    o->refine_all_points = v != 0.0;
+    return true;
+  }
+  return false;
+}
+
 int Run(const std::string& carmen_path, const std::string& out_path, bool timing,
-        bool loop_closure, bool online_poses) {
+        bool loop_closure, bool online_poses, const std::vector<std::string>& overrides) {
   std::ifstream in(carmen_path);
   if (!in) {
     std::cerr << "saviour-slam: cannot open " << carmen_path << "\n";
@@ -34,8 +106,12 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
 
   SegmentSlamOptions options = CreateSegmentSlamOptions();
   options.loop_closure = loop_closure;
-  if (const char* v = std::getenv("SLAM_ALLPTS")) options.refine_all_points = std::atoi(v) != 0;
-  if (const char* v = std::getenv("SLAM_RECENT")) options.recent_keyframes = std::atoi(v);
+  for (const std::string& kv : overrides) {
+    if (!ApplyOverride(kv, &options)) {
+      std::cerr << "saviour-slam: unknown option override '" << kv << "'\n";
+      return 2;
+    }
+  }
   SegmentSlam slam(options);
   std::vector<Pose2> online;
   int unmatched = 0;
@@ -60,6 +136,11 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
               "keyframes %d\nloop_closures %d\n",
               stats.scans, stats.skipped, unmatched, slam.map().alive_count(),
               slam.num_keyframes(), slam.num_loop_closures());
+  std::printf("odometry_distance_scale %.4f\nodometry_turn_scale %.4f\n"
+              "odometry_curvature_deg_per_m %.3f\n",
+              slam.odometry_calibration().distance_scale(),
+              slam.odometry_calibration().turn_scale(),
+              RadToDeg(slam.odometry_calibration().curvature_rad_per_m()));
   if (timing) std::printf("%s", FormatTimingTable(slam.timings()).c_str());
   return 0;
 }
@@ -77,6 +158,8 @@ int main(int argc, char** argv) {
   run->add_flag("--timing", timing, "print median/p99 time per scan per stage");
   run->add_flag("--no-loop-closure", no_loop, "disable the pose graph loop closure");
   run->add_flag("--online", online, "write the poses as estimated online (no later corrections)");
+  std::vector<std::string> overrides;
+  run->add_option("--set", overrides, "override an option, e.g. --set submap_radius_m=12");
   CLI11_PARSE(app, argc, argv);
-  return Run(carmen, out, timing, !no_loop, online);
+  return Run(carmen, out, timing, !no_loop, online, overrides);
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "saviour/slam/line_extractor.h"
+#include "saviour/slam/odometry_calibrator.h"
 #include "saviour/slam/pose_graph.h"
 #include "saviour/slam/pose_refiner.h"
 #include "saviour/slam/rotation_estimator.h"
@@ -27,8 +28,10 @@ struct SegmentSlamOptions {
   PoseRefinerOptions refiner;
   SegmentMapOptions map;
   PoseGraphOptions graph;
+  OdometryCalibratorOptions odometry;
+  bool calibrate_odometry = true;  // learn distance/turn scale and drift from matched steps
 
-  double submap_radius_m = 20.0;   // map segments this close to the prior are matched against
+  double submap_radius_m = 15.0;   // map segments this close to the prior are matched against
   // > 0: match against the raw segments of this many latest keyframes instead of the fused
   // map (an experiment switch).
   int recent_keyframes = 0;
@@ -53,6 +56,9 @@ struct SegmentSlamOptions {
   double loop_translation_radius_m = 2.5;
   double loop_min_match_fraction = 0.55;
   double loop_max_rms_m = 0.04;
+  // Closures that would move the keyframe less than this are not added (nothing to correct).
+  double loop_min_correction_m = 0.05;
+  double loop_min_correction_deg = 0.3;
 };
 
 // Returns options with the defaults above.
@@ -104,6 +110,7 @@ class SegmentSlam {
   const std::vector<StageTimings>& timings() const { return timings_; }
   int num_keyframes() const { return static_cast<int>(graph_.nodes().size()); }
   int num_loop_closures() const { return loop_closures_; }
+  const OdometryCalibrator& odometry_calibration() const { return calibrator_; }
   const SegmentSlamOptions& options() const { return options_; }
 
  private:
@@ -133,6 +140,7 @@ class SegmentSlam {
   PoseRefiner refiner_;
   SegmentMap map_;
   PoseGraph graph_;
+  OdometryCalibrator calibrator_;
 
   struct ScanRecord {
     double time_s;

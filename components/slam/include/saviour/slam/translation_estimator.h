@@ -25,6 +25,9 @@ struct TranslationEstimatorOptions {
   double fitness_distance_m = 0.12;        // overlap counts within this normal distance
   double fitness_angle_deg = 4.0;          // and this angle
   int max_candidates = 400;
+  double shift_penalty_per_m = 0.3;  // score = overlap * (1 - penalty * |shift|)
+  double min_gain = 1.1;             // a shift must reach min_gain * prior overlap + min_gain_m
+  double min_gain_m = 0.3;
 };
 
 TranslationEstimatorOptions CreateTranslationEstimatorOptions();
@@ -64,6 +67,8 @@ class TranslationEstimator {
   // Overlap length (m) of `current` shifted by `shift` with `reference`.
   double Fitness(const std::vector<Segment>& current, const std::vector<Segment>& reference,
                  const Eigen::Vector2d& shift) const;
+
+  const TranslationEstimatorOptions& options() const { return options_; }
 
  private:
   TranslationEstimatorOptions options_;
