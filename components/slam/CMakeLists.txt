@@ -11,6 +11,7 @@ saviour_library(saviour_slam
     src/segment_map.cc
     src/segment_slam.cc
     src/timing_stats.cc
+    src/trajectory_metrics.cc
     src/translation_estimator.cc
     src/types.cc
   PUBLIC_DEPS Eigen3::Eigen)
@@ -21,5 +22,17 @@ saviour_executable(saviour-slam
 
 saviour_test(slam_test
   SRCS
+    src/carmen_reader_test.cc
+    src/line_extractor_test.cc
+    src/odometry_calibrator_test.cc
+    src/pose_graph_test.cc
     src/pose_refiner_test.cc
+    src/rotation_estimator_test.cc
+    src/segment_map_test.cc
+    src/segment_slam_test.cc
+    src/translation_estimator_test.cc
   DEPS saviour_slam)
+if(TARGET slam_test)
+  target_compile_definitions(slam_test PRIVATE
+    SAVIOUR_SLAM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/slam")
+endif()

@@ -82,20 +82,41 @@ void SegmentMap::Fuse(int into, const Segment& s, double weight) {
   Index(into);
 }
 
+std::vector<int> SegmentMap::Near(const Segment& s) const {
+  // The cells a segment passes and their neighbours: a compatible segment can sit just across
+  // a cell border.
+  std::vector<int> ids;
+  const double c = options_.cell_size_m;
+  std::vector<long long> keys;
+  const double len = s.length();
+  const int steps = std::max(1, static_cast<int>(std::ceil(len / (0.5 * c))));
+  for (int i = 0; i <= steps; ++i) {
+    const Eigen::Vector2d p = s.start + (s.end - s.start) * (static_cast<double>(i) / steps);
+    const int cx = static_cast<int>(std::floor(p.x() / c));
+    const int cy = static_cast<int>(std::floor(p.y() / c));
+    for (int dx = -1; dx <= 1; ++dx) {
+      for (int dy = -1; dy <= 1; ++dy) keys.push_back(Key(cx + dx, cy + dy));
+    }
+  }
+  std::sort(keys.begin(), keys.end());
+  keys.erase(std::unique(keys.begin(), keys.end()), keys.end());
+  for (long long k : keys) {
+    auto it = grid_.find(k);
+    if (it == grid_.end()) continue;
+    ids.insert(ids.end(), it->second.begin(), it->second.end());
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
 int SegmentMap::Insert(const Segment& s, int anchor_keyframe) {
   const double weight = std::max(1, s.num_points);
   int target = -1;
-  std::vector<int> checked;
-  for (long long k : CellsOf(s)) {
-    auto it = grid_.find(k);
-    if (it == grid_.end()) continue;
-    for (int id : it->second) {
-      if (std::find(checked.begin(), checked.end(), id) != checked.end()) continue;
-      checked.push_back(id);
-      if (segments_[id].alive && Compatible(segments_[id].segment, s)) {
-        // Prefer the best-supported candidate.
-        if (target < 0 || segments_[id].fused_weight > segments_[target].fused_weight) target = id;
-      }
+  for (int id : Near(s)) {
+    if (segments_[id].alive && Compatible(segments_[id].segment, s)) {
+      // Prefer the best-supported candidate.
+      if (target < 0 || segments_[id].fused_weight > segments_[target].fused_weight) target = id;
     }
   }
   if (target < 0) {
@@ -114,21 +135,16 @@ int SegmentMap::Insert(const Segment& s, int anchor_keyframe) {
   // The grown segment may now bridge to others on the same line: absorb them.
   for (bool merged = true; merged;) {
     merged = false;
-    for (long long k : CellsOf(segments_[target].segment)) {
-      auto it = grid_.find(k);
-      if (it == grid_.end()) continue;
-      for (int id : std::vector<int>(it->second)) {
-        if (id == target || !segments_[id].alive) continue;
-        if (!Compatible(segments_[target].segment, segments_[id].segment)) continue;
-        const MapSegment other = segments_[id];
-        Unindex(id);
-        segments_[id].alive = false;
-        --alive_count_;
-        Fuse(target, other.segment, other.fused_weight);
-        merged = true;
-        break;
-      }
-      if (merged) break;
+    for (int id : Near(segments_[target].segment)) {
+      if (id == target || !segments_[id].alive) continue;
+      if (!Compatible(segments_[target].segment, segments_[id].segment)) continue;
+      const MapSegment other = segments_[id];
+      Unindex(id);
+      segments_[id].alive = false;
+      --alive_count_;
+      Fuse(target, other.segment, other.fused_weight);
+      merged = true;
+      break;
     }
   }
   return target;

@@ -59,6 +59,7 @@ class SegmentMap {
   void Index(int id);
   void Unindex(int id);
   std::vector<long long> CellsOf(const Segment& s) const;
+  std::vector<int> Near(const Segment& s) const;
   long long Key(int cx, int cy) const { return static_cast<long long>(cx) * 2000003LL + cy; }
 
   SegmentMapOptions options_;
