@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 namespace saviour::slam {
@@ -10,6 +11,14 @@ PoseRefinerOptions CreatePoseRefinerOptions() { return PoseRefinerOptions(); }
 
 RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
                                  const SegmentIndex& reference, const Pose2& initial) const {
+  return Refine(points, reference, initial, initial, Eigen::Matrix3d::Zero());
+}
+
+RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
+                                 const SegmentIndex& reference, const Pose2& initial,
+                                 const Pose2& prior,
+                                 const Eigen::Matrix3d& prior_information) const {
+  const bool has_prior = prior_information.squaredNorm() > 0.0;
   const PoseRefinerOptions& o = options_;
   const std::vector<Segment>& segs = reference.segments();
   RefineResult result;
@@ -88,7 +97,17 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
       const Eigen::Vector3d v = es.eigenvectors().col(k);
       dxs -= (v.dot(gs) / lambda[k]) * v;
     }
-    const Eigen::Vector3d dx = scale.asDiagonal() * dxs;
+    Eigen::Vector3d dx = scale.asDiagonal() * dxs;
+    if (has_prior) {
+      // Fuse with the motion prior: the normalised scan term plus the prior term, full solve.
+      const double k = 1.0 / (o.match_sigma_m * o.match_sigma_m * matches);
+      const Eigen::Vector3d e(pose.x - prior.x, pose.y - prior.y,
+                              NormalizeAngle(pose.theta - prior.theta));
+      const Eigen::Matrix3d ht = k * h + prior_information;
+      const Eigen::Vector3d gt = k * g + prior_information * e;
+      dx = -ht.ldlt().solve(gt);
+      result.information = ht;
+    }
     pose = Pose2(pose.x + dx.x(), pose.y + dx.y(), NormalizeAngle(pose.theta + dx.z()));
     if (dx.head<2>().norm() < 1e-5 && std::abs(dx.z()) < 1e-6 && frac >= 1.0) break;
   }

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include <Eigen/LU>
+
 #include "saviour/slam/segment_index.h"
 
 namespace saviour::slam {
@@ -82,9 +84,28 @@ SegmentSlam::SegmentSlam(const SegmentSlamOptions& options)
       calibrator_(options.odometry),
       debug_(std::getenv("SAVIOUR_SLAM_DEBUG") != nullptr) {}
 
+Eigen::Matrix3d SegmentSlam::MotionPriorInformation(const Pose2& delta, double heading) const {
+  const SegmentSlamOptions& o = options_;
+  const double d = delta.translation().norm();
+  const double sa = o.odometry_sigma_floor_m + o.odometry_sigma_along * d;
+  const double ss = o.odometry_sigma_floor_m + o.odometry_sigma_side * d;
+  const double st = DegToRad(o.odometry_sigma_floor_deg + o.odometry_sigma_deg_per_m * d) +
+                    o.odometry_sigma_turn * std::abs(delta.theta);
+  // Along/side axes follow the direction of travel in the world frame.
+  const double dir = d > 1e-3 ? heading + std::atan2(delta.y, delta.x) : heading;
+  const Eigen::Matrix2d r = Pose2(0, 0, dir).rotation();
+  const Eigen::Matrix2d cov = r * Eigen::Vector2d(sa * sa, ss * ss).asDiagonal() * r.transpose();
+  Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+  info.block<2, 2>(0, 0) = cov.inverse();
+  info(2, 2) = 1.0 / (st * st);
+  return info;
+}
+
 SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
                                           const std::vector<Segment>& reference,
-                                          const Pose2& prior, const RotationEstimator& rotation,
+                                          const Pose2& prior,
+                                          const Eigen::Matrix3d& prior_information,
+                                          const RotationEstimator& rotation,
                                           const TranslationEstimator& translation,
                                           StageTimings* timings) const {
   Match m;
@@ -124,11 +145,11 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   // can lock onto a wrong peak when a scan has few segments; keep whichever aligns more points.
   // The prior start wins unless the detected start aligns clearly more points: odometry
   // over one step is rarely far off, while a wrong joint pair can look plausible.
-  RefineResult rr = refiner_.Refine(points, index, prior);
+  RefineResult rr = refiner_.Refine(points, index, prior, prior, prior_information);
   const bool moved = (pose.translation() - prior.translation()).norm() > 0.01 ||
                      std::abs(NormalizeAngle(pose.theta - prior.theta)) > DegToRad(0.2);
   if (moved) {
-    const RefineResult detected = refiner_.Refine(points, index, pose);
+    const RefineResult detected = refiner_.Refine(points, index, pose, prior, prior_information);
     if (detected.ok && (!rr.ok || detected.matches > 1.1 * rr.matches + 5)) rr = detected;
   }
   if (timings) timings->refine_ms += MsSince(t0);
@@ -201,8 +222,8 @@ bool SegmentSlam::TryLoopClosure(int k, const ExtractionResult& extraction) {
       reference.push_back(TransformSegment(nodes[i], s));
     }
   }
-  const Match m = MatchScan(extraction, reference, current, loop_rotation_, loop_translation_,
-                            nullptr);
+  const Match m = MatchScan(extraction, reference, current, Eigen::Matrix3d::Zero(),
+                            loop_rotation_, loop_translation_, nullptr);
   if (!m.ok || m.degenerate || m.match_fraction < o.loop_min_match_fraction ||
       m.rms_m > o.loop_max_rms_m) {
     return false;
@@ -265,7 +286,11 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
     } else {
       submap = map_.Query(prior.translation(), options_.submap_radius_m);
     }
-    const Match m = MatchScan(extraction, submap, prior, rotation_, translation_, &result.timings);
+    const Eigen::Matrix3d prior_info = options_.use_motion_prior
+                                           ? MotionPriorInformation(odometry_delta, last_pose_.theta)
+                                           : Eigen::Matrix3d::Zero();
+    const Match m =
+        MatchScan(extraction, submap, prior, prior_info, rotation_, translation_, &result.timings);
     result.match_fraction = m.match_fraction;
     result.match_rms_m = m.rms_m;
     result.degenerate = m.degenerate;

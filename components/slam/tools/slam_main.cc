@@ -29,6 +29,13 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   };
   const Entry doubles[] = {
       {"submap_radius_m", &o->submap_radius_m},
+      {"odometry_sigma_along", &o->odometry_sigma_along},
+      {"odometry_sigma_side", &o->odometry_sigma_side},
+      {"odometry_sigma_turn", &o->odometry_sigma_turn},
+      {"odometry_sigma_floor_m", &o->odometry_sigma_floor_m},
+      {"odometry_sigma_floor_deg", &o->odometry_sigma_floor_deg},
+      {"odometry_sigma_deg_per_m", &o->odometry_sigma_deg_per_m},
+      {"refiner.match_sigma_m", &o->refiner.match_sigma_m},
       {"keyframe_distance_m", &o->keyframe_distance_m},
       {"keyframe_angle_deg", &o->keyframe_angle_deg},
       {"min_match_fraction", &o->min_match_fraction},
@@ -84,6 +91,14 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   }
   if (k == "refine_all_points") {
     o->refine_all_points = v != 0.0;
+    return true;
+  }
+  if (k == "use_motion_prior") {
+    o->use_motion_prior = v != 0.0;
+    return true;
+  }
+  if (k == "calibrate_odometry") {
+    o->calibrate_odometry = v != 0.0;
     return true;
   }
   return false;

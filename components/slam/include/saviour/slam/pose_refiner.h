@@ -26,6 +26,10 @@ struct PoseRefinerOptions {
   // treated as unobservable and not updated.
   double degenerate_ratio = 0.02;
   int min_matches = 12;
+  // With a motion prior, the scan term is normalised to this overall standard deviation (per
+  // matched point sqrt(N) times larger): neighbouring residuals are strongly correlated, so
+  // N points are not N independent measurements.
+  double match_sigma_m = 0.01;
 };
 
 PoseRefinerOptions CreatePoseRefinerOptions();
@@ -55,6 +59,14 @@ class PoseRefiner {
   // (world frame). Returns !ok (and the initial pose) if fewer than min_matches points match.
   [[nodiscard]] RefineResult Refine(const std::vector<ScanPoint>& points,
                                     const SegmentIndex& reference, const Pose2& initial) const;
+
+  // As above with a Gaussian motion prior: `prior` (world_from_robot) with `prior_information`
+  // over (x, y, theta) in the world frame. Directions the scan does not constrain follow the
+  // prior instead of staying at `initial`.
+  [[nodiscard]] RefineResult Refine(const std::vector<ScanPoint>& points,
+                                    const SegmentIndex& reference, const Pose2& initial,
+                                    const Pose2& prior,
+                                    const Eigen::Matrix3d& prior_information) const;
 
  private:
   PoseRefinerOptions options_;

@@ -30,6 +30,15 @@ struct SegmentSlamOptions {
   PoseGraphOptions graph;
   OdometryCalibratorOptions odometry;
   bool calibrate_odometry = true;  // learn distance/turn scale and drift from matched steps
+  // Odometry noise per step (1 sigma) for the motion prior of the adjustment; <= 0 for
+  // use_motion_prior = false behaviour. Fractions of the step's distance / turn.
+  bool use_motion_prior = true;
+  double odometry_sigma_along = 0.03;
+  double odometry_sigma_side = 0.015;
+  double odometry_sigma_turn = 0.1;
+  double odometry_sigma_floor_m = 0.01;
+  double odometry_sigma_floor_deg = 1.0;
+  double odometry_sigma_deg_per_m = 0.2;
 
   double submap_radius_m = 15.0;   // map segments this close to the prior are matched against
   // > 0: match against the raw segments of this many latest keyframes instead of the fused
@@ -125,9 +134,12 @@ class SegmentSlam {
     std::string error;
   };
   // Rotation, translation and refinement of `extraction` against `reference` from `prior`.
+  // `prior_information` zero: no motion prior.
   Match MatchScan(const ExtractionResult& extraction, const std::vector<Segment>& reference,
-                  const Pose2& prior, const RotationEstimator& rotation,
-                  const TranslationEstimator& translation, StageTimings* timings) const;
+                  const Pose2& prior, const Eigen::Matrix3d& prior_information,
+                  const RotationEstimator& rotation, const TranslationEstimator& translation,
+                  StageTimings* timings) const;
+  Eigen::Matrix3d MotionPriorInformation(const Pose2& odometry_delta, double heading) const;
   bool TryLoopClosure(int keyframe, const ExtractionResult& extraction);
   void AddKeyframe(const Pose2& pose, const ExtractionResult& extraction, ScanResult* result);
 
