@@ -179,18 +179,29 @@ std::vector<Segment> SegmentMap::Query(const Eigen::Vector2d& center, double rad
 }
 
 void SegmentMap::Reanchor(const std::vector<Pose2>& correction) {
-  std::vector<MapSegment> old;
-  old.swap(segments_);
-  grid_.clear();
-  alive_count_ = 0;
-  for (const MapSegment& m : old) {
-    if (!m.alive) continue;
-    Segment s = m.segment;
-    if (m.anchor_keyframe >= 0 && m.anchor_keyframe < static_cast<int>(correction.size())) {
-      s = TransformSegment(correction[m.anchor_keyframe], s);
+  // Only segments whose anchor moved noticeably are taken out and re-inserted (re-fusing with
+  // what they now overlap); the rest stay where they are, which keeps a closure cheap.
+  std::vector<MapSegment> moved;
+  for (size_t id = 0; id < segments_.size(); ++id) {
+    MapSegment& m = segments_[id];
+    if (!m.alive || m.anchor_keyframe < 0 ||
+        m.anchor_keyframe >= static_cast<int>(correction.size())) {
+      continue;
     }
-    const int id = Insert(s, m.anchor_keyframe);
-    // Keep the accumulated support of the original.
+    const Pose2& c = correction[m.anchor_keyframe];
+    const Eigen::Vector2d mid = m.segment.midpoint();
+    const double motion = (c * m.segment.start - m.segment.start).norm() +
+                          (c * m.segment.end - m.segment.end).norm() + (c * mid - mid).norm();
+    if (motion < 3.0 * options_.reanchor_tolerance_m) continue;
+    Unindex(static_cast<int>(id));
+    m.alive = false;
+    --alive_count_;
+    MapSegment n = m;
+    n.segment = TransformSegment(c, m.segment);
+    moved.push_back(n);
+  }
+  for (const MapSegment& m : moved) {
+    const int id = Insert(m.segment, m.anchor_keyframe);
     MapSegment& n = segments_[id];
     if (n.observations == 1) n.fused_weight = m.fused_weight;
   }

@@ -168,7 +168,10 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   }
   const double dist = (rr.pose.translation() - prior.translation()).norm();
   const double dth = std::abs(NormalizeAngle(rr.pose.theta - prior.theta));
-  if (dist > options_.max_correction_m || dth > DegToRad(options_.max_correction_deg)) {
+  const bool loop = &translation == &loop_translation_;
+  const double max_m = loop ? options_.loop_translation_radius_m + 0.5 : options_.max_correction_m;
+  const double max_deg = loop ? options_.loop_rotation_window_deg + 2.0 : options_.max_correction_deg;
+  if (dist > max_m || dth > DegToRad(max_deg)) {
     m.error = "correction too large";
     return m;
   }
@@ -202,17 +205,37 @@ bool SegmentSlam::TryLoopClosure(int k, const ExtractionResult& extraction) {
   const SegmentSlamOptions& o = options_;
   const std::vector<Pose2>& nodes = graph_.nodes();
   const Pose2 current = nodes[k];
-  int best = -1;
-  double best_d = o.loop_search_radius_m;
+  // Candidates: old keyframes within a radius that grows with the path travelled since them
+  // (drift grows with it), closest first relative to that radius.
+  std::vector<std::pair<double, int>> candidates;
   for (int i = 0; i + o.loop_min_keyframe_gap <= k; ++i) {
-    if (keyframe_path_m_[k] - keyframe_path_m_[i] < o.loop_min_path_m) continue;
+    const double path = keyframe_path_m_[k] - keyframe_path_m_[i];
+    if (path < o.loop_min_path_m) continue;
+    const double radius = std::min(o.loop_search_radius_m + o.loop_search_growth * path,
+                                   o.loop_translation_radius_m);
     const double d = (nodes[i].translation() - current.translation()).norm();
-    if (d < best_d) {
-      best_d = d;
-      best = i;
-    }
+    if (d < radius) candidates.emplace_back(d / radius, i);
   }
-  if (best < 0) return false;
+  if (candidates.empty()) return false;
+  std::sort(candidates.begin(), candidates.end());
+  // Keep candidates that are not next to each other (different visits or places).
+  std::vector<int> tries;
+  for (const auto& c : candidates) {
+    bool near_tried = false;
+    for (int t : tries) near_tried |= std::abs(t - c.second) < o.loop_window_keyframes;
+    if (!near_tried) tries.push_back(c.second);
+    if (static_cast<int>(tries.size()) >= o.loop_candidates_per_try) break;
+  }
+  for (int best : tries) {
+    if (TryLoopEdge(k, best, extraction)) return AfterLoopEdge(k);
+  }
+  return false;
+}
+
+bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extraction) {
+  const SegmentSlamOptions& o = options_;
+  const std::vector<Pose2>& nodes = graph_.nodes();
+  const Pose2 current = nodes[k];
   // The candidate's neighbourhood, as it was mapped back then.
   std::vector<Segment> reference;
   const int lo = std::max(0, best - o.loop_window_keyframes);
@@ -239,16 +262,40 @@ bool SegmentSlam::TryLoopClosure(int k, const ExtractionResult& extraction) {
   e.from_T_to = nodes[best].inverse() * m.pose;
   e.information = EdgeInformation(o.edge_sigma_m, o.edge_sigma_deg);
   e.loop = true;
-  const std::vector<Pose2> before = graph_.nodes();
+  last_loop_shift_m_ = shift;
+  if (debug_) std::fprintf(stderr, "loop edge %d-%d shift %.3f m\n", best, k, shift);
   graph_.AddEdge(e);
+  ++pending_loop_edges_;
+  ++loop_closures_;
+  return true;
+}
+
+bool SegmentSlam::AfterLoopEdge(int /*k*/) {
+  if (last_loop_shift_m_ >= options_.loop_urgent_m ||
+      keyframes_since_optimize_ >= options_.loop_optimize_every_keyframes) {
+    OptimizeAndReanchor();
+    return true;
+  }
+  return false;
+}
+
+void SegmentSlam::OptimizeAndReanchor() {
+  const std::vector<Pose2> before = graph_.nodes();
+  const auto t_opt = Clock::now();
   graph_.Optimize();
+  const double opt_ms = MsSince(t_opt);
   std::vector<Pose2> correction(before.size());
   for (size_t i = 0; i < before.size(); ++i) {
     correction[i] = graph_.nodes()[i] * before[i].inverse();
   }
+  const auto t_map = Clock::now();
   map_.Reanchor(correction);
-  ++loop_closures_;
-  return true;
+  if (debug_) {
+    std::fprintf(stderr, "optimise %zu nodes %.2f ms, reanchor %.2f ms\n", before.size(), opt_ms,
+                 MsSince(t_map));
+  }
+  pending_loop_edges_ = 0;
+  keyframes_since_optimize_ = 0;
 }
 
 ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, double time_s) {
@@ -328,12 +375,20 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
   if (make_keyframe && options_.loop_closure) {
     t0 = Clock::now();
     const int k = static_cast<int>(graph_.nodes().size()) - 1;
+    ++keyframes_since_optimize_;
+    bool optimized = false;
     if (++keyframes_since_loop_try_ >= options_.loop_every_keyframes) {
       keyframes_since_loop_try_ = 0;
-      if (TryLoopClosure(k, extraction)) {
-        result.loop_closed = true;
-        pose = graph_.nodes()[k];
-      }
+      optimized = TryLoopClosure(k, extraction);
+    }
+    if (!optimized && pending_loop_edges_ > 0 &&
+        keyframes_since_optimize_ >= options_.loop_optimize_every_keyframes) {
+      OptimizeAndReanchor();
+      optimized = true;
+    }
+    if (optimized) {
+      result.loop_closed = true;
+      pose = graph_.nodes()[k];
     }
     result.timings.loop_ms = MsSince(t0);
   }

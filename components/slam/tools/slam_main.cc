@@ -43,6 +43,8 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
       {"edge_sigma_deg", &o->edge_sigma_deg},
       {"loop_search_radius_m", &o->loop_search_radius_m},
       {"loop_min_path_m", &o->loop_min_path_m},
+      {"loop_search_growth", &o->loop_search_growth},
+      {"loop_urgent_m", &o->loop_urgent_m},
       {"loop_min_match_fraction", &o->loop_min_match_fraction},
       {"loop_max_rms_m", &o->loop_max_rms_m},
       {"loop_translation_radius_m", &o->loop_translation_radius_m},
@@ -80,6 +82,8 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   } ints[] = {{"loop_every_keyframes", &o->loop_every_keyframes},
               {"loop_min_keyframe_gap", &o->loop_min_keyframe_gap},
               {"loop_window_keyframes", &o->loop_window_keyframes},
+              {"loop_candidates_per_try", &o->loop_candidates_per_try},
+              {"loop_optimize_every_keyframes", &o->loop_optimize_every_keyframes},
               {"recent_keyframes", &o->recent_keyframes},
               {"refiner.iterations", &o->refiner.iterations},
               {"line.min_points", &o->line.min_points}};

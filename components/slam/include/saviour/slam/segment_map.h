@@ -20,6 +20,7 @@ struct SegmentMapOptions {
   double fuse_gap_m = 0.15;       // segments closer than this along the line are joined
   double max_fused_weight = 400.0;  // cap so a segment can still follow later evidence
   double cell_size_m = 2.0;       // spatial hash for queries
+  double reanchor_tolerance_m = 0.005;  // Reanchor leaves segments moving less than this
 };
 
 SegmentMapOptions CreateSegmentMapOptions();
@@ -48,7 +49,8 @@ class SegmentMap {
   int alive_count() const { return alive_count_; }
 
   // Moves every segment with its anchor: `correction[k]` maps the old world pose of keyframe k
-  // onto its new one (new * old^-1). Rebuilds the map so segments that now coincide fuse.
+  // onto its new one (new * old^-1). Moved segments are re-inserted, so segments that now
+  // coincide fuse; ones moving less than reanchor_tolerance_m stay put.
   void Reanchor(const std::vector<Pose2>& correction);
 
   void Clear();

@@ -59,15 +59,21 @@ struct SegmentSlamOptions {
   int loop_every_keyframes = 3;       // try a closure at most this often
   int loop_min_keyframe_gap = 40;     // candidates are at least this many keyframes old
   double loop_min_path_m = 8.0;       // and at least this far back along the path
-  double loop_search_radius_m = 4.0;  // candidate keyframes within this of the estimate
+  double loop_search_radius_m = 2.0;  // candidate keyframes within this of the estimate
+  double loop_search_growth = 0.04;   // plus this fraction of the path since the candidate
+  int loop_candidates_per_try = 2;
   int loop_window_keyframes = 12;     // keyframes each side of the candidate form its map
   double loop_rotation_window_deg = 12.0;
-  double loop_translation_radius_m = 2.5;
+  double loop_translation_radius_m = 4.0;
   double loop_min_match_fraction = 0.55;
   double loop_max_rms_m = 0.04;
   // Closures that would move the keyframe less than this are not added (nothing to correct).
   double loop_min_correction_m = 0.05;
-  double loop_min_correction_deg = 0.3;
+  double loop_min_correction_deg = 0.5;
+  // Loop edges are collected and the graph optimised at most every this many keyframes (or
+  // at once when a closure would move the current keyframe more than loop_urgent_m).
+  int loop_optimize_every_keyframes = 10;
+  double loop_urgent_m = 0.3;
 };
 
 // Returns options with the defaults above.
@@ -140,7 +146,13 @@ class SegmentSlam {
                   const RotationEstimator& rotation, const TranslationEstimator& translation,
                   StageTimings* timings) const;
   Eigen::Matrix3d MotionPriorInformation(const Pose2& odometry_delta, double heading) const;
+  // Adds a loop edge for `keyframe` if one is found; returns true if the graph was optimised
+  // (the trajectory and the map moved).
   bool TryLoopClosure(int keyframe, const ExtractionResult& extraction);
+  // Matches keyframe k against old keyframe `candidate`'s neighbourhood; adds an edge if good.
+  bool TryLoopEdge(int k, int candidate, const ExtractionResult& extraction);
+  bool AfterLoopEdge(int k);
+  void OptimizeAndReanchor();
   void AddKeyframe(const Pose2& pose, const ExtractionResult& extraction, ScanResult* result);
 
   SegmentSlamOptions options_;
@@ -169,6 +181,9 @@ class SegmentSlam {
   Pose2 last_odometry_;
   double path_m_ = 0.0;
   int keyframes_since_loop_try_ = 0;
+  int keyframes_since_optimize_ = 0;
+  int pending_loop_edges_ = 0;
+  double last_loop_shift_m_ = 0.0;
   int loop_closures_ = 0;
   bool debug_ = false;  // SAVIOUR_SLAM_DEBUG set: per-scan diagnostics on stderr
 };
