@@ -36,3 +36,7 @@ if(TARGET slam_test)
   target_compile_definitions(slam_test PRIVATE
     SAVIOUR_SLAM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/slam")
 endif()
+
+saviour_benchmark(segment_slam_benchmark
+  SRCS benchmark/segment_slam_benchmark.cc
+  DEPS saviour_slam)
