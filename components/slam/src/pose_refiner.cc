@@ -46,11 +46,11 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
       int best_id = -1;
       for (int id : reference.Near(p)) {
         const Segment& s = segs[id];
-        const Eigen::Vector2d u = s.direction();
+        const Eigen::Vector2d& u = reference.direction(id);
         if (has_dir && std::abs(u.x() * d.y() - u.y() * d.x()) > sin_tol) continue;
         const Eigen::Vector2d ap = p - s.start;
         const double t = ap.dot(u);
-        if (t < -o.overlap_margin_m || t > s.length() + o.overlap_margin_m) continue;
+        if (t < -o.overlap_margin_m || t > reference.length(id) + o.overlap_margin_m) continue;
         const double dist = std::abs(u.x() * ap.y() - u.y() * ap.x());
         if (dist < best) {
           best = dist;
@@ -59,7 +59,7 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
       }
       if (best_id < 0) continue;
       const Segment& s = segs[best_id];
-      const Eigen::Vector2d n = s.normal();
+      const Eigen::Vector2d n(-reference.direction(best_id).y(), reference.direction(best_id).x());
       const double r = n.dot(p - s.start);
       const Eigen::Vector3d j(n.x(), n.y(), n.dot(Eigen::Vector2d(-rp.y(), rp.x())));
       const double ar = std::abs(r);

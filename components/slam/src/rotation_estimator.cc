@@ -25,15 +25,27 @@ RotationResult RotationEstimator::Estimate(const std::vector<Segment>& current,
   std::vector<Vote> votes;
   votes.reserve(current.size() * 8);
   const double inv_scale2 = 1.0 / (o.proximity_scale_m * o.proximity_scale_m);
+  struct Ref {
+    double length, angle;
+    Eigen::Vector2d mid;
+  };
+  std::vector<Ref> refs;
+  refs.reserve(reference.size());
+  for (const Segment& r : reference) refs.push_back({r.length(), r.angle(), r.midpoint()});
+  // Beyond this many length scales a pair's weight is negligible (exp(-12.5) ~ 4e-6).
+  const double cutoff = 5.0 * o.proximity_scale_m;
   for (const Segment& c : current) {
     const double lc = c.length();
     if (lc < o.min_segment_length_m) continue;
     const double ac = c.angle();
     const Eigen::Vector2d mc = c.midpoint();
-    for (const Segment& r : reference) {
-      const double lr = r.length();
+    for (size_t k = 0; k < reference.size(); ++k) {
+      const Segment& r = reference[k];
+      const double lr = refs[k].length;
       if (lr < o.min_segment_length_m) continue;
-      const double offset = NormalizeLineAngle(r.angle() - ac - prior_rad);
+      const double reach = 0.5 * (lc + lr) + cutoff;
+      if ((refs[k].mid - mc).squaredNorm() > reach * reach) continue;
+      const double offset = NormalizeLineAngle(refs[k].angle - ac - prior_rad);
       if (std::abs(offset) > window) continue;
       // The paper's weight (average length), damped for pairs that are far apart.
       const double d = std::min(PointToSegmentDistance(mc, r.start, r.end),

@@ -126,7 +126,11 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   std::vector<Segment> nearby;
   const double reach = translation.options().search_radius_m + 0.6;
   for (const Segment& r : reference) {
+    const Eigen::Vector2d rm = r.midpoint();
+    const double rl = r.length();
     for (const Segment& c : placed) {
+      const double bound = reach + 0.5 * (c.length() + rl);
+      if ((c.midpoint() - rm).squaredNorm() > bound * bound) continue;
       if (PointToSegmentDistance(c.midpoint(), r.start, r.end) <= reach + 0.5 * c.length()) {
         nearby.push_back(r);
         break;
@@ -139,7 +143,9 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   if (timings) timings->translation_ms += MsSince(t0);
 
   t0 = Clock::now();
-  const SegmentIndex index(reference, 0.5, options_.refiner.initial_distance_m + 0.05);
+  const SegmentIndex index(
+      reference, 0.5,
+      std::hypot(options_.refiner.initial_distance_m, options_.refiner.overlap_margin_m) + 0.02);
   const std::vector<ScanPoint> points = ScanPoints(extraction, options_.refine_all_points);
   // Two starts: the rotation/translation detection result and the plain prior. The detectors
   // can lock onto a wrong peak when a scan has few segments; keep whichever aligns more points.
@@ -148,7 +154,9 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   RefineResult rr = refiner_.Refine(points, index, prior, prior, prior_information);
   const bool moved = (pose.translation() - prior.translation()).norm() > 0.01 ||
                      std::abs(NormalizeAngle(pose.theta - prior.theta)) > DegToRad(0.2);
-  if (moved) {
+  // A clean match from the prior needs no second opinion.
+  const bool clean = rr.ok && rr.matches >= 0.8 * rr.points && rr.rms_m < 0.03;
+  if (moved && !clean) {
     const RefineResult detected = refiner_.Refine(points, index, pose, prior, prior_information);
     if (detected.ok && (!rr.ok || detected.matches > 1.1 * rr.matches + 5)) rr = detected;
   }

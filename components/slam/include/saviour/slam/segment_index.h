@@ -17,10 +17,23 @@ class SegmentIndex {
   // registered in every cell within `margin_m` of it.
   SegmentIndex(const std::vector<Segment>& segments, double cell_size_m, double margin_m);
 
+  // A range of segment ids.
+  struct Span {
+    const int* first = nullptr;
+    const int* last = nullptr;
+    const int* begin() const { return first; }
+    const int* end() const { return last; }
+    bool empty() const { return first == last; }
+    size_t size() const { return static_cast<size_t>(last - first); }
+  };
+
   // Returns the ids of segments within about margin_m of `p` (a superset; callers test).
-  const std::vector<int>& Near(const Eigen::Vector2d& p) const;
+  Span Near(const Eigen::Vector2d& p) const;
 
   const std::vector<Segment>& segments() const { return segments_; }
+  // Precomputed per segment: unit direction (start to end) and length.
+  const Eigen::Vector2d& direction(int id) const { return directions_[id]; }
+  double length(int id) const { return lengths_[id]; }
 
  private:
   const std::vector<Segment>& segments_;
@@ -28,8 +41,11 @@ class SegmentIndex {
   Eigen::Vector2d origin_;
   int width_ = 0;
   int height_ = 0;
-  std::vector<std::vector<int>> cells_;
-  std::vector<int> empty_;
+  // Compressed rows: the ids of cell c are ids_[offsets_[c] .. offsets_[c + 1]).
+  std::vector<int> offsets_;
+  std::vector<int> ids_;
+  std::vector<Eigen::Vector2d> directions_;
+  std::vector<double> lengths_;
 };
 
 }  // namespace saviour::slam
