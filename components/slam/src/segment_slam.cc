@@ -160,6 +160,16 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
     const RefineResult detected = refiner_.Refine(points, index, pose, prior, prior_information);
     if (detected.ok && (!rr.ok || detected.matches > 1.1 * rr.matches + 5)) rr = detected;
   }
+  // A poor match may be a heading error beyond the detectors' reach (odometry turns do slip by
+  // a few degrees now and then): try a few rotated starts and keep the one aligning most.
+  const double frac = rr.ok && rr.points > 0 ? static_cast<double>(rr.matches) / rr.points : 0.0;
+  if (frac < options_.retry_below_fraction) {
+    for (double off_deg : options_.retry_rotations_deg) {
+      const Pose2 start(prior.x, prior.y, NormalizeAngle(prior.theta + DegToRad(off_deg)));
+      const RefineResult alt = refiner_.Refine(points, index, start, prior, prior_information);
+      if (alt.ok && (!rr.ok || alt.matches > 1.2 * rr.matches + 5)) rr = alt;
+    }
+  }
   if (timings) timings->refine_ms += MsSince(t0);
   m.rotation_rad = NormalizeAngle(pose.theta - prior.theta);
   m.translation = tr.translation;
@@ -196,7 +206,12 @@ void SegmentSlam::AddKeyframe(const Pose2& pose, const ExtractionResult& extract
     e.from = id - 1;
     e.to = id;
     e.from_T_to = graph_.nodes()[id - 1].inverse() * pose;
-    e.information = EdgeInformation(options_.edge_sigma_m, options_.edge_sigma_deg);
+    // Consecutive keyframes: the matcher's error grows with the step.
+    const double d = e.from_T_to.translation().norm();
+    e.information = EdgeInformation(
+        options_.edge_sigma_m + options_.edge_sigma_per_m * d,
+        options_.edge_sigma_deg + options_.edge_sigma_deg_per_m * d +
+            options_.edge_sigma_turn * RadToDeg(std::abs(e.from_T_to.theta)));
     graph_.AddEdge(e);
   }
   keyframe_segments_.push_back(extraction.segments);
@@ -260,6 +275,15 @@ bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extractio
     return false;
   }
   const double shift = (m.pose.translation() - current.translation()).norm();
+  const double turn_deg = RadToDeg(std::abs(NormalizeAngle(m.pose.theta - current.theta)));
+  // Drift cannot exceed a few percent of the path since the candidate: a larger correction is
+  // a false match (a similar-looking place).
+  const double path = keyframe_path_m_[k] - keyframe_path_m_[best];
+  if (shift > o.loop_max_shift_m + o.loop_max_shift_per_m * path ||
+      turn_deg > o.loop_max_turn_deg + o.loop_max_turn_deg_per_m * path) {
+    if (debug_) std::fprintf(stderr, "loop reject %d-%d shift %.2f turn %.2f\n", best, k, shift, turn_deg);
+    return false;
+  }
   if (shift < o.loop_min_correction_m &&
       std::abs(NormalizeAngle(m.pose.theta - current.theta)) < DegToRad(o.loop_min_correction_deg)) {
     return false;  // already consistent: local matching against the map holds it
@@ -268,7 +292,7 @@ bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extractio
   e.from = best;
   e.to = k;
   e.from_T_to = nodes[best].inverse() * m.pose;
-  e.information = EdgeInformation(o.edge_sigma_m, o.edge_sigma_deg);
+  e.information = EdgeInformation(o.loop_sigma_m, o.loop_sigma_deg);
   e.loop = true;
   last_loop_shift_m_ = shift;
   if (debug_) std::fprintf(stderr, "loop edge %d-%d shift %.3f m\n", best, k, shift);

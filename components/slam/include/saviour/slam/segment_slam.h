@@ -49,11 +49,24 @@ struct SegmentSlamOptions {
   double keyframe_distance_m = 0.3;
   double keyframe_angle_deg = 8.0;
   double min_match_fraction = 0.25;  // else the scan is placed by odometry
+  // Below this match fraction the adjustment is retried from these heading offsets.
+  double retry_below_fraction = 0.4;
+  std::vector<double> retry_rotations_deg = {-5.0, -2.5, 2.5, 5.0};
   double max_correction_m = 1.0;     // a match moving the prior farther is rejected
   double max_correction_deg = 20.0;
   // Relative-pose edge noise (1 sigma) between consecutive keyframes and for loop closures.
-  double edge_sigma_m = 0.03;
-  double edge_sigma_deg = 0.5;
+  double edge_sigma_m = 0.005;
+  double edge_sigma_per_m = 0.03;
+  double edge_sigma_deg = 0.1;
+  double edge_sigma_deg_per_m = 0.3;
+  double edge_sigma_turn = 0.01;  // degrees of sigma per degree turned
+  double loop_sigma_m = 0.03;
+  double loop_sigma_deg = 0.5;
+  // Plausibility of a closure: correction <= max + per_m * path since the candidate.
+  double loop_max_shift_m = 0.3;
+  double loop_max_shift_per_m = 0.05;
+  double loop_max_turn_deg = 1.0;
+  double loop_max_turn_deg_per_m = 0.1;
 
   bool loop_closure = true;
   int loop_every_keyframes = 3;       // try a closure at most this often
