@@ -334,7 +334,13 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
   const auto t_start = Clock::now();
   ScanResult result;
   auto t0 = Clock::now();
-  const ExtractionResult extraction = extractor_.Extract(scan);
+  ExtractionResult extraction = extractor_.Extract(scan);
+  const Pose2& mount = options_.robot_from_laser;
+  if (mount.x != 0.0 || mount.y != 0.0 || mount.theta != 0.0) {
+    for (Segment& s : extraction.segments) s = TransformSegment(mount, s);
+    for (Eigen::Vector2d& p : extraction.points) p = mount * p;
+    for (Eigen::Vector2d& p : extraction.valid_points) p = mount * p;
+  }
   result.timings.extract_ms = MsSince(t0);
   result.num_segments = static_cast<int>(extraction.segments.size());
 

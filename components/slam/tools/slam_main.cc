@@ -29,6 +29,8 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   };
   const Entry doubles[] = {
       {"submap_radius_m", &o->submap_radius_m},
+      {"laser_x_m", &o->robot_from_laser.x},
+      {"laser_y_m", &o->robot_from_laser.y},
       {"odometry_sigma_along", &o->odometry_sigma_along},
       {"odometry_sigma_side", &o->odometry_sigma_side},
       {"odometry_sigma_turn", &o->odometry_sigma_turn},

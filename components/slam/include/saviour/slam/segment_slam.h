@@ -37,9 +37,10 @@ struct SegmentSlamOptions {
   double odometry_sigma_side = 0.015;
   double odometry_sigma_turn = 0.1;
   double odometry_sigma_floor_m = 0.01;
-  double odometry_sigma_floor_deg = 1.0;
-  double odometry_sigma_deg_per_m = 0.2;
+  double odometry_sigma_floor_deg = 0.2;
+  double odometry_sigma_deg_per_m = 1.0;
 
+  Pose2 robot_from_laser;          // sensor mounting; identity: the laser is the robot origin
   double submap_radius_m = 15.0;   // map segments this close to the prior are matched against
   // > 0: match against the raw segments of this many latest keyframes instead of the fused
   // map (an experiment switch).
