@@ -29,6 +29,7 @@ double PoseGraph::Optimize() {
   const int n = static_cast<int>(nodes_.size());
   double chi2 = 0.0;
   if (n < 2) return chi2;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   for (int iter = 0; iter < options_.max_iterations; ++iter) {
     std::vector<Eigen::Triplet<double>> trip;
     trip.reserve(edges_.size() * 36 + 3);
@@ -77,7 +78,9 @@ double PoseGraph::Optimize() {
     for (int k = 0; k < 3; ++k) trip.emplace_back(k, k, 1e9);
     Eigen::SparseMatrix<double> h(3 * n, 3 * n);
     h.setFromTriplets(trip.begin(), trip.end());
-    Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(h);
+    // The sparsity pattern is the same every iteration: analyse once, factorise each time.
+    if (iter == 0) solver.analyzePattern(h);
+    solver.factorize(h);
     if (solver.info() != Eigen::Success) break;
     const Eigen::VectorXd dx = solver.solve(-b);
     if (solver.info() != Eigen::Success) break;

@@ -64,6 +64,7 @@ RotationEstimatorOptions LoopRotationOptions(const SegmentSlamOptions& o) {
 TranslationEstimatorOptions LoopTranslationOptions(const SegmentSlamOptions& o) {
   TranslationEstimatorOptions t = o.translation;
   t.search_radius_m = o.loop_translation_radius_m;
+  t.max_candidates = o.loop_max_candidates;
   return t;
 }
 
@@ -163,7 +164,8 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   // A poor match may be a heading error beyond the detectors' reach (odometry turns do slip by
   // a few degrees now and then): try a few rotated starts and keep the one aligning most.
   const double frac = rr.ok && rr.points > 0 ? static_cast<double>(rr.matches) / rr.points : 0.0;
-  if (frac < options_.retry_below_fraction) {
+  const bool loop_match = &translation == &loop_translation_;
+  if (frac < options_.retry_below_fraction && !loop_match) {
     for (double off_deg : options_.retry_rotations_deg) {
       const Pose2 start(prior.x, prior.y, NormalizeAngle(prior.theta + DegToRad(off_deg)));
       const RefineResult alt = refiner_.Refine(points, index, start, prior, prior_information);
@@ -186,7 +188,7 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   }
   const double dist = (rr.pose.translation() - prior.translation()).norm();
   const double dth = std::abs(NormalizeAngle(rr.pose.theta - prior.theta));
-  const bool loop = &translation == &loop_translation_;
+  const bool loop = loop_match;
   const double max_m = loop ? options_.loop_translation_radius_m + 0.5 : options_.max_correction_m;
   const double max_deg = loop ? options_.loop_rotation_window_deg + 2.0 : options_.max_correction_deg;
   if (dist > max_m || dth > DegToRad(max_deg)) {

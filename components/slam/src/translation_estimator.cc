@@ -18,10 +18,13 @@ std::vector<std::vector<int>> ParallelPairs(const std::vector<Segment>& current,
                                             double angle_tol_rad) {
   const double sin_tol = std::sin(angle_tol_rad);
   std::vector<std::vector<int>> out(current.size());
+  std::vector<Eigen::Vector2d> ref_dirs;
+  ref_dirs.reserve(reference.size());
+  for (const Segment& r : reference) ref_dirs.push_back(r.direction());
   for (size_t i = 0; i < current.size(); ++i) {
     const Eigen::Vector2d di = current[i].direction();
     for (size_t j = 0; j < reference.size(); ++j) {
-      if (std::abs(Cross(di, reference[j].direction())) <= sin_tol) {
+      if (std::abs(Cross(di, ref_dirs[j])) <= sin_tol) {
         out[i].push_back(static_cast<int>(j));
       }
     }
@@ -66,27 +69,43 @@ TranslationEstimatorOptions CreateTranslationEstimatorOptions() {
 std::vector<Joint> TranslationEstimator::FindJoints(const std::vector<Segment>& segs) const {
   const TranslationEstimatorOptions& o = options_;
   const double sin_min = std::sin(DegToRad(o.min_joint_angle_deg));
+  // Long-enough segments with their direction, line angle and bounding box, computed once.
+  struct Long {
+    const Segment* s;
+    Eigen::Vector2d dir, lo, hi;
+    double line_angle;
+  };
+  std::vector<Long> longs;
+  longs.reserve(segs.size());
+  for (const Segment& s : segs) {
+    if (s.length() < o.min_segment_length_m) continue;
+    const Eigen::Vector2d lo = s.start.cwiseMin(s.end).array() - o.max_joint_extension_m;
+    const Eigen::Vector2d hi = s.start.cwiseMax(s.end).array() + o.max_joint_extension_m;
+    longs.push_back({&s, s.direction(), lo, hi, NormalizeLineAngle(s.angle())});
+  }
   std::vector<Joint> joints;
-  for (size_t i = 0; i < segs.size(); ++i) {
-    if (segs[i].length() < o.min_segment_length_m) continue;
-    const Eigen::Vector2d di = segs[i].direction();
-    for (size_t j = i + 1; j < segs.size(); ++j) {
-      if (segs[j].length() < o.min_segment_length_m) continue;
-      const Eigen::Vector2d dj = segs[j].direction();
-      const double cr = Cross(di, dj);
+  for (size_t i = 0; i < longs.size(); ++i) {
+    const Long& a = longs[i];
+    for (size_t j = i + 1; j < longs.size(); ++j) {
+      const Long& b = longs[j];
+      // Extended bounding boxes must overlap for the joint to be near both segments.
+      if (a.lo.x() > b.hi.x() || b.lo.x() > a.hi.x() || a.lo.y() > b.hi.y() || b.lo.y() > a.hi.y()) {
+        continue;
+      }
+      const double cr = Cross(a.dir, b.dir);
       if (std::abs(cr) < sin_min) continue;
-      // start_i + s * di = start_j + t * dj
-      const Eigen::Vector2d w = segs[j].start - segs[i].start;
-      const double s = Cross(w, dj) / cr;
-      const Eigen::Vector2d p = segs[i].start + s * di;
-      if (PointToSegmentDistance(p, segs[i].start, segs[i].end) > o.max_joint_extension_m ||
-          PointToSegmentDistance(p, segs[j].start, segs[j].end) > o.max_joint_extension_m) {
+      // start_a + s * dir_a = start_b + t * dir_b
+      const Eigen::Vector2d w = b.s->start - a.s->start;
+      const double s = Cross(w, b.dir) / cr;
+      const Eigen::Vector2d p = a.s->start + s * a.dir;
+      if (PointToSegmentDistance(p, a.s->start, a.s->end) > o.max_joint_extension_m ||
+          PointToSegmentDistance(p, b.s->start, b.s->end) > o.max_joint_extension_m) {
         continue;
       }
       Joint jt;
       jt.position = p;
-      jt.line_angle_a_rad = NormalizeLineAngle(segs[i].angle());
-      jt.line_angle_b_rad = NormalizeLineAngle(segs[j].angle());
+      jt.line_angle_a_rad = a.line_angle;
+      jt.line_angle_b_rad = b.line_angle;
       joints.push_back(jt);
     }
   }

@@ -76,6 +76,7 @@ struct SegmentSlamOptions {
   double loop_search_radius_m = 2.0;  // candidate keyframes within this of the estimate
   double loop_search_growth = 0.04;   // plus this fraction of the path since the candidate
   int loop_candidates_per_try = 2;
+  int loop_max_candidates = 150;     // translation candidates scored per closure attempt
   int loop_window_keyframes = 12;     // keyframes each side of the candidate form its map
   double loop_rotation_window_deg = 12.0;
   double loop_translation_radius_m = 4.0;
