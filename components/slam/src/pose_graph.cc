@@ -1,5 +1,6 @@
 #include "saviour/slam/pose_graph.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Sparse>
@@ -25,10 +26,12 @@ Eigen::Vector3d PoseGraph::Residual(const PoseGraphEdge& e) const {
   return {r.x(), r.y(), NormalizeAngle(b.theta - a.theta - e.from_T_to.theta)};
 }
 
-double PoseGraph::Optimize() {
-  const int n = static_cast<int>(nodes_.size());
+double PoseGraph::Optimize(int first_free) {
+  const int total = static_cast<int>(nodes_.size());
   double chi2 = 0.0;
-  if (n < 2) return chi2;
+  first_free = std::max(0, first_free);
+  if (total - first_free < 1 || total < 2) return chi2;
+  const int n = total - first_free;  // variables: nodes first_free .. total-1
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
   for (int iter = 0; iter < options_.max_iterations; ++iter) {
     std::vector<Eigen::Triplet<double>> trip;
@@ -36,6 +39,8 @@ double PoseGraph::Optimize() {
     Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * n);
     chi2 = 0.0;
     for (const PoseGraphEdge& e : edges_) {
+      const bool free_i = e.from >= first_free, free_j = e.to >= first_free;
+      if (!free_i && !free_j) continue;
       const Pose2& xi = nodes_[e.from];
       const Pose2& xj = nodes_[e.to];
       const Eigen::Vector3d r = Residual(e);
@@ -62,20 +67,24 @@ double PoseGraph::Optimize() {
       const Eigen::Matrix3d hii = ji.transpose() * om * ji, hij = ji.transpose() * om * jj,
                             hjj = jj.transpose() * om * jj;
       const Eigen::Vector3d bi = ji.transpose() * om * r, bj = jj.transpose() * om * r;
-      const int oi = 3 * e.from, oj = 3 * e.to;
+      const int oi = 3 * (e.from - first_free), oj = 3 * (e.to - first_free);
       for (int r0 = 0; r0 < 3; ++r0) {
         for (int c0 = 0; c0 < 3; ++c0) {
-          trip.emplace_back(oi + r0, oi + c0, hii(r0, c0));
-          trip.emplace_back(oj + r0, oj + c0, hjj(r0, c0));
-          trip.emplace_back(oi + r0, oj + c0, hij(r0, c0));
-          trip.emplace_back(oj + c0, oi + r0, hij(r0, c0));
+          if (free_i) trip.emplace_back(oi + r0, oi + c0, hii(r0, c0));
+          if (free_j) trip.emplace_back(oj + r0, oj + c0, hjj(r0, c0));
+          if (free_i && free_j) {
+            trip.emplace_back(oi + r0, oj + c0, hij(r0, c0));
+            trip.emplace_back(oj + c0, oi + r0, hij(r0, c0));
+          }
         }
       }
-      b.segment<3>(oi) += bi;
-      b.segment<3>(oj) += bj;
+      if (free_i) b.segment<3>(oi) += bi;
+      if (free_j) b.segment<3>(oj) += bj;
     }
-    // Gauge: pin node 0 with a strong prior.
-    for (int k = 0; k < 3; ++k) trip.emplace_back(k, k, 1e9);
+    // Gauge: pin node 0 with a strong prior (fixed nodes anchor the graph otherwise).
+    if (first_free == 0) {
+      for (int k = 0; k < 3; ++k) trip.emplace_back(k, k, 1e9);
+    }
     Eigen::SparseMatrix<double> h(3 * n, 3 * n);
     h.setFromTriplets(trip.begin(), trip.end());
     // The sparsity pattern is the same every iteration: analyse once, factorise each time.
@@ -85,9 +94,10 @@ double PoseGraph::Optimize() {
     const Eigen::VectorXd dx = solver.solve(-b);
     if (solver.info() != Eigen::Success) break;
     for (int i = 0; i < n; ++i) {
-      nodes_[i].x += dx[3 * i];
-      nodes_[i].y += dx[3 * i + 1];
-      nodes_[i].theta = NormalizeAngle(nodes_[i].theta + dx[3 * i + 2]);
+      Pose2& p = nodes_[first_free + i];
+      p.x += dx[3 * i];
+      p.y += dx[3 * i + 1];
+      p.theta = NormalizeAngle(p.theta + dx[3 * i + 2]);
     }
     if (dx.lpNorm<Eigen::Infinity>() < options_.convergence_step) break;
   }

@@ -299,6 +299,7 @@ bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extractio
   last_loop_shift_m_ = shift;
   if (debug_) std::fprintf(stderr, "loop edge %d-%d shift %.3f m\n", best, k, shift);
   graph_.AddEdge(e);
+  oldest_pending_loop_node_ = pending_loop_edges_ == 0 ? best : std::min(oldest_pending_loop_node_, best);
   ++pending_loop_edges_;
   ++loop_closures_;
   return true;
@@ -316,7 +317,11 @@ bool SegmentSlam::AfterLoopEdge(int /*k*/) {
 void SegmentSlam::OptimizeAndReanchor() {
   const std::vector<Pose2> before = graph_.nodes();
   const auto t_opt = Clock::now();
-  graph_.Optimize();
+  // Only the part of the graph inside the newest loops moves: keyframes before the oldest
+  // pending closure stay fixed, which keeps small local loops cheap.
+  graph_.Optimize(options_.loop_local_optimization
+                      ? std::max(1, oldest_pending_loop_node_ - options_.loop_local_margin_keyframes)
+                      : 0);
   const double opt_ms = MsSince(t_opt);
   std::vector<Pose2> correction(before.size());
   for (size_t i = 0; i < before.size(); ++i) {
@@ -431,6 +436,9 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
       pose = graph_.nodes()[k];
     }
     result.timings.loop_ms = MsSince(t0);
+    if (debug_ && result.timings.loop_ms > 0.01) {
+      std::fprintf(stderr, "loopms %.3f optimized %d\n", result.timings.loop_ms, optimized ? 1 : 0);
+    }
   }
 
   initialized_ = true;

@@ -93,6 +93,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
               {"loop_min_keyframe_gap", &o->loop_min_keyframe_gap},
               {"loop_window_keyframes", &o->loop_window_keyframes},
               {"loop_candidates_per_try", &o->loop_candidates_per_try},
+              {"loop_local_margin_keyframes", &o->loop_local_margin_keyframes},
               {"loop_optimize_every_keyframes", &o->loop_optimize_every_keyframes},
               {"recent_keyframes", &o->recent_keyframes},
               {"refiner.iterations", &o->refiner.iterations},
@@ -109,6 +110,10 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   }
   if (k == "use_motion_prior") {
     o->use_motion_prior = v != 0.0;
+    return true;
+  }
+  if (k == "loop_local_optimization") {
+    o->loop_local_optimization = v != 0.0;
     return true;
   }
   if (k == "calibrate_odometry") {

@@ -36,8 +36,9 @@ class PoseGraph {
   int AddNode(const Pose2& world_from_node);
   void AddEdge(const PoseGraphEdge& edge);
 
-  // Runs Gauss-Newton. Returns the final chi2 (sum of whitened squared residuals).
-  double Optimize();
+  // Runs Gauss-Newton over nodes [first_free, n); earlier nodes are held fixed (node 0 always
+  // is). Returns the final chi2 (sum of whitened squared residuals of the edges involved).
+  double Optimize(int first_free = 0);
 
   const std::vector<Pose2>& nodes() const { return nodes_; }
   const std::vector<PoseGraphEdge>& edges() const { return edges_; }

@@ -87,8 +87,11 @@ struct SegmentSlamOptions {
   double loop_min_correction_deg = 0.5;
   // Loop edges are collected and the graph optimised at most every this many keyframes (or
   // at once when a closure would move the current keyframe more than loop_urgent_m).
-  int loop_optimize_every_keyframes = 10;
+  int loop_optimize_every_keyframes = 25;
   double loop_urgent_m = 0.3;
+  // Optimise only keyframes from the oldest pending closure on (older ones held fixed).
+  bool loop_local_optimization = true;
+  int loop_local_margin_keyframes = 60;  // free keyframes before the oldest closure too
 };
 
 // Returns options with the defaults above.
@@ -199,6 +202,7 @@ class SegmentSlam {
   int keyframes_since_optimize_ = 0;
   int pending_loop_edges_ = 0;
   double last_loop_shift_m_ = 0.0;
+  int oldest_pending_loop_node_ = 0;
   int loop_closures_ = 0;
   bool debug_ = false;  // SAVIOUR_SLAM_DEBUG set: per-scan diagnostics on stderr
 };
