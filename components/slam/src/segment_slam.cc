@@ -217,6 +217,7 @@ void SegmentSlam::AddKeyframe(const Pose2& pose, const ExtractionResult& extract
     graph_.AddEdge(e);
   }
   keyframe_segments_.push_back(extraction.segments);
+  keyframe_scan_.push_back(static_cast<int>(scans_.size()));
   keyframe_path_m_.push_back(path_m_);
   for (const Segment& s : extraction.segments) {
     const Segment w = TransformSegment(pose, s);
@@ -282,7 +283,8 @@ bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extractio
   // a false match (a similar-looking place).
   const double path = keyframe_path_m_[k] - keyframe_path_m_[best];
   if (shift > o.loop_max_shift_m + o.loop_max_shift_per_m * path ||
-      turn_deg > o.loop_max_turn_deg + o.loop_max_turn_deg_per_m * path) {
+      turn_deg > std::min(o.loop_max_turn_cap_deg,
+                          o.loop_max_turn_deg + o.loop_max_turn_deg_per_m * path)) {
     if (debug_) std::fprintf(stderr, "loop reject %d-%d shift %.2f turn %.2f\n", best, k, shift, turn_deg);
     return false;
   }
@@ -297,7 +299,11 @@ bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extractio
   e.information = EdgeInformation(o.loop_sigma_m, o.loop_sigma_deg);
   e.loop = true;
   last_loop_shift_m_ = shift;
-  if (debug_) std::fprintf(stderr, "loop edge %d-%d shift %.3f m\n", best, k, shift);
+  if (debug_) {
+    std::fprintf(stderr, "loop edge %d-%d shift %.3f m turn %.2f deg scans %d-%d rel %.3f %.3f %.3f frac %.2f rms %.3f\n",
+                 best, k, shift, turn_deg, keyframe_scan_[best], keyframe_scan_[k], e.from_T_to.x,
+                 e.from_T_to.y, RadToDeg(e.from_T_to.theta), m.match_fraction, m.rms_m);
+  }
   graph_.AddEdge(e);
   oldest_pending_loop_node_ = pending_loop_edges_ == 0 ? best : std::min(oldest_pending_loop_node_, best);
   ++pending_loop_edges_;
@@ -314,12 +320,20 @@ bool SegmentSlam::AfterLoopEdge(int /*k*/) {
   return false;
 }
 
-void SegmentSlam::OptimizeAndReanchor() {
+void SegmentSlam::OptimizeAll() {
+  if (pending_loop_edges_ == 0) return;
+  OptimizeAndReanchor();
+  if (!graph_.nodes().empty()) {
+    last_pose_ = graph_.nodes().back() * scans_.back().anchor_T_scan;
+  }
+}
+
+void SegmentSlam::OptimizeAndReanchor(bool full) {
   const std::vector<Pose2> before = graph_.nodes();
   const auto t_opt = Clock::now();
   // Only the part of the graph inside the newest loops moves: keyframes before the oldest
   // pending closure stay fixed, which keeps small local loops cheap.
-  graph_.Optimize(options_.loop_local_optimization
+  graph_.Optimize(options_.loop_local_optimization && !full
                       ? std::max(1, oldest_pending_loop_node_ - options_.loop_local_margin_keyframes)
                       : 0);
   const double opt_ms = MsSince(t_opt);

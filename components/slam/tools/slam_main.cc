@@ -51,6 +51,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
       {"loop_sigma_deg", &o->loop_sigma_deg},
       {"loop_max_shift_per_m", &o->loop_max_shift_per_m},
       {"loop_max_turn_deg_per_m", &o->loop_max_turn_deg_per_m},
+      {"loop_max_turn_cap_deg", &o->loop_max_turn_cap_deg},
       {"loop_search_radius_m", &o->loop_search_radius_m},
       {"loop_min_path_m", &o->loop_min_path_m},
       {"loop_search_growth", &o->loop_search_growth},
@@ -155,6 +156,7 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
     online.push_back(r.pose);
   }
 
+  if (!online_poses) slam.OptimizeAll();
   std::ofstream out(out_path);
   if (!out) {
     std::cerr << "saviour-slam: cannot write " << out_path << "\n";

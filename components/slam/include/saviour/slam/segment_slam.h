@@ -68,6 +68,7 @@ struct SegmentSlamOptions {
   double loop_max_shift_per_m = 0.05;
   double loop_max_turn_deg = 1.0;
   double loop_max_turn_deg_per_m = 0.1;
+  double loop_max_turn_cap_deg = 8.0;
 
   bool loop_closure = true;
   int loop_every_keyframes = 3;       // try a closure at most this often
@@ -137,6 +138,11 @@ class SegmentSlam {
   // Never throws: unusable scans are placed by odometry and reported in `error`.
   ScanResult AddScan(const LaserScan& scan, const Pose2& odometry_pose, double time_s);
 
+  // Applies loop closures still waiting for the next batched optimisation (same local window
+  // as during the run) and re-anchors the map. For the end of a run or before handing the map
+  // over; a no-op when nothing is pending.
+  void OptimizeAll();
+
   const SegmentMap& map() const { return map_; }
   // Every scan so far, with the latest loop-closure corrections applied.
   std::vector<TrajectoryPoint> Trajectory() const;
@@ -170,7 +176,7 @@ class SegmentSlam {
   // Matches keyframe k against old keyframe `candidate`'s neighbourhood; adds an edge if good.
   bool TryLoopEdge(int k, int candidate, const ExtractionResult& extraction);
   bool AfterLoopEdge(int k);
-  void OptimizeAndReanchor();
+  void OptimizeAndReanchor(bool full = false);
   void AddKeyframe(const Pose2& pose, const ExtractionResult& extraction, ScanResult* result);
 
   SegmentSlamOptions options_;
@@ -193,6 +199,7 @@ class SegmentSlam {
   std::vector<ScanRecord> scans_;
   std::vector<std::vector<Segment>> keyframe_segments_;  // robot frame
   std::vector<double> keyframe_path_m_;                  // path length at each keyframe
+  std::vector<int> keyframe_scan_;                       // scan index of each keyframe
   std::vector<StageTimings> timings_;
   bool initialized_ = false;
   Pose2 last_pose_;
