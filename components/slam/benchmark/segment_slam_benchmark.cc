@@ -1,19 +1,19 @@
 // Per-scan cost of each SLAM stage on synthetic 181- and 361-beam scans of a ring-corridor
 // building (see src/synthetic_world.h). BM_AddScan reports the median and p99 per stage of the
 // full pipeline as counters (ms); the stage benchmarks time one stage in isolation.
+#include <benchmark/benchmark.h>
+
 #include <memory>
 #include <random>
 #include <vector>
 
-#include <benchmark/benchmark.h>
-
+#include "../src/synthetic_world.h"
 #include "saviour/slam/line_extractor.h"
 #include "saviour/slam/pose_refiner.h"
 #include "saviour/slam/rotation_estimator.h"
 #include "saviour/slam/segment_slam.h"
 #include "saviour/slam/timing_stats.h"
 #include "saviour/slam/translation_estimator.h"
-#include "../src/synthetic_world.h"
 
 namespace saviour::slam {
 namespace {
@@ -94,9 +94,11 @@ std::vector<Pair> MakePairs(int beams) {
     if (!a.ok || !b.ok) continue;
     Pair p;
     p.guess = seq.truth[i] * Pose2(0.03, -0.02, DegToRad(1.0));
-    for (const Segment& s : a.segments) p.reference.push_back(TransformSegment(seq.truth[i - 1], s));
+    for (const Segment& s : a.segments)
+      p.reference.push_back(TransformSegment(seq.truth[i - 1], s));
     for (const Segment& s : b.segments) p.current.push_back(TransformSegment(p.guess, s));
-    for (const Eigen::Vector2d& q : b.valid_points) p.points.push_back({q, Eigen::Vector2d::Zero()});
+    for (const Eigen::Vector2d& q : b.valid_points)
+      p.points.push_back({q, Eigen::Vector2d::Zero()});
     pairs.push_back(std::move(p));
   }
   return pairs;

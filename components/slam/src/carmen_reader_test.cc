@@ -1,9 +1,9 @@
 #include "saviour/slam/carmen_reader.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "saviour/slam/trajectory_metrics.h"
 
@@ -52,8 +52,8 @@ TEST(CarmenReaderTest, ParsesFlaserFields) {
 }
 
 TEST(CarmenReaderTest, AngularResolutionFollowsBeamCount) {
-  for (const auto& [n, res] : {std::pair{181, 1.0}, std::pair{360, 0.5}, std::pair{361, 0.5},
-                               std::pair{91, 2.0}}) {
+  for (const auto& [n, res] :
+       {std::pair{181, 1.0}, std::pair{360, 0.5}, std::pair{361, 0.5}, std::pair{91, 2.0}}) {
     const Collected c = Read(Flaser(n, 1.0, "0 0 0 0 0 0 1 h 1") + "\n");
     ASSERT_EQ(c.scans.size(), 1u) << n;
     EXPECT_NEAR(RadToDeg(c.scans[0].scan.angle_increment_rad), res, 1e-12) << n;
@@ -65,15 +65,15 @@ TEST(CarmenReaderTest, MalformedLinesAreReportedWithLineNumberAndSkipped) {
   std::string truncated = good.substr(0, good.size() / 2);
   std::string bad_number = good;
   bad_number.replace(bad_number.find(" 2 "), 3, " x2 ");
-  const std::string text = good + "\n" +                     // 1
-                           truncated + "\n" +                // 2: truncated
-                           "FLASER\n" +                      // 3: no count
-                           "FLASER -5 1 2\n" +               // 4: bad count
-                           bad_number + "\n" +               // 5: bad range
+  const std::string text = good + "\n" +                                   // 1
+                           truncated + "\n" +                              // 2: truncated
+                           "FLASER\n" +                                    // 3: no count
+                           "FLASER -5 1 2\n" +                             // 4: bad count
+                           bad_number + "\n" +                             // 5: bad range
                            Flaser(3, 1.0, "0 0 nan 0 0 0 1 h 1") + "\n" +  // 6: bad pose
-                           "ODOM 1 2 3 0 0 0 1 h 1\n" +      // 7: other message, ignored
-                           "\n" +                            // 8: blank
-                           good;                             // 9, no trailing newline
+                           "ODOM 1 2 3 0 0 0 1 h 1\n" +  // 7: other message, ignored
+                           "\n" +                        // 8: blank
+                           good;                         // 9, no trailing newline
   const Collected c = Read(text);
   EXPECT_EQ(c.scans.size(), 2u);
   ASSERT_EQ(c.problems.size(), 5u);

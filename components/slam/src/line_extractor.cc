@@ -133,8 +133,8 @@ ExtractionResult LineExtractor::Extract(const LaserScan& scan) const {
       const Eigen::Vector2d beam = pts[i] / ranges[i];
       const double cos_inc = std::max(0.15, fit.CosIncidence(beam));
       const double gap_full = std::max(o.min_gap_m, o.gap_factor * expected / cos_inc);
-      const double membership = Falling(gap, gap_full, 2.0 * gap_full) *
-                                Falling(fit.Distance(pts[i]), tol, 2.0 * tol);
+      const double membership =
+          Falling(gap, gap_full, 2.0 * gap_full) * Falling(fit.Distance(pts[i]), tol, 2.0 * tol);
       accept = membership >= o.accept_membership;
     } else {
       const double gap_full = std::max(o.min_gap_m, o.gap_factor * expected);

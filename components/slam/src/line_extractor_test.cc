@@ -1,10 +1,10 @@
 #include "saviour/slam/line_extractor.h"
 
+#include <gtest/gtest.h>
+
 #include <cmath>
 #include <limits>
 #include <random>
-
-#include <gtest/gtest.h>
 
 #include "synthetic_world.h"
 
@@ -35,8 +35,8 @@ TEST(LineExtractorTest, FindsTheFourWallsOfARoom) {
   const LaserScan scan = testing::Cast(walls, pose, 361, 0.01, &rng);
   const ExtractionResult r = LineExtractor(CreateLineExtractorOptions()).Extract(scan);
   ASSERT_TRUE(r.ok) << r.error;
-  EXPECT_TRUE(HasSegmentOn(r, pose, {5, -2}, {5, 4}, 0.03, 0.6));   // right wall, fully seen
-  EXPECT_TRUE(HasSegmentOn(r, pose, {5, 4}, {-3, 4}, 0.03, 0.5));   // top wall
+  EXPECT_TRUE(HasSegmentOn(r, pose, {5, -2}, {5, 4}, 0.03, 0.6));  // right wall, fully seen
+  EXPECT_TRUE(HasSegmentOn(r, pose, {5, 4}, {-3, 4}, 0.03, 0.5));  // top wall
   for (const Segment& s : r.segments) {
     EXPECT_GE(s.num_points, 5);
     EXPECT_LT(s.rms_m, 0.02);

@@ -1,8 +1,8 @@
 #include "saviour/slam/odometry_calibrator.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 namespace saviour::slam {
 namespace {

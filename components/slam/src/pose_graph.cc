@@ -1,10 +1,9 @@
 #include "saviour/slam/pose_graph.h"
 
-#include <algorithm>
-#include <cmath>
-
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
+#include <algorithm>
+#include <cmath>
 
 namespace saviour::slam {
 

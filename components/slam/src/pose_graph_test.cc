@@ -1,8 +1,8 @@
 #include "saviour/slam/pose_graph.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 namespace saviour::slam {
 namespace {

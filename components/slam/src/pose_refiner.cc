@@ -1,9 +1,8 @@
 #include "saviour/slam/pose_refiner.h"
 
-#include <cmath>
-
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
 namespace saviour::slam {
 

@@ -64,7 +64,8 @@ RotationResult RotationEstimator::Estimate(const std::vector<Segment>& current,
   if (votes.empty()) return result;
 
   // Gaussian smoothing of the histogram.
-  const int radius = std::max(1, static_cast<int>(std::ceil(3.0 * o.smoothing_sigma_deg / o.bin_deg)));
+  const int radius =
+      std::max(1, static_cast<int>(std::ceil(3.0 * o.smoothing_sigma_deg / o.bin_deg)));
   std::vector<double> kernel(2 * radius + 1);
   for (int k = -radius; k <= radius; ++k) {
     const double u = k * o.bin_deg / o.smoothing_sigma_deg;

@@ -1,8 +1,8 @@
 #include "saviour/slam/rotation_estimator.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "saviour/slam/line_extractor.h"
 #include "synthetic_world.h"
@@ -12,8 +12,8 @@ namespace {
 
 std::vector<Segment> Extract(const std::vector<testing::Wall>& walls, const Pose2& pose,
                              std::mt19937* rng) {
-  const ExtractionResult r =
-      LineExtractor(CreateLineExtractorOptions()).Extract(testing::Cast(walls, pose, 361, 0.01, rng));
+  const ExtractionResult r = LineExtractor(CreateLineExtractorOptions())
+                                 .Extract(testing::Cast(walls, pose, 361, 0.01, rng));
   EXPECT_TRUE(r.ok) << r.error;
   return r.segments;
 }
@@ -33,7 +33,8 @@ void ExpectRecovers(double error_deg, const std::vector<testing::Wall>& walls, u
   const auto reference = Place(ref_pose, Extract(walls, ref_pose, &rng));
   const Pose2 prior(cur_pose.x, cur_pose.y, cur_pose.theta + DegToRad(error_deg));
   const auto current = Place(prior, Extract(walls, cur_pose, &rng));
-  const RotationResult r = RotationEstimator(CreateRotationEstimatorOptions()).Estimate(current, reference);
+  const RotationResult r =
+      RotationEstimator(CreateRotationEstimatorOptions()).Estimate(current, reference);
   ASSERT_TRUE(r.ok);
   EXPECT_NEAR(RadToDeg(r.rotation_rad), -error_deg, 0.5) << "error " << error_deg;
 }

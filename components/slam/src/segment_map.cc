@@ -15,8 +15,8 @@ std::vector<long long> SegmentMap::CellsOf(const Segment& s) const {
   long long last = 0;
   for (int i = 0; i <= steps; ++i) {
     const Eigen::Vector2d p = s.start + (s.end - s.start) * (static_cast<double>(i) / steps);
-    const long long k = Key(static_cast<int>(std::floor(p.x() / c)),
-                            static_cast<int>(std::floor(p.y() / c)));
+    const long long k =
+        Key(static_cast<int>(std::floor(p.x() / c)), static_cast<int>(std::floor(p.y() / c)));
     if (out.empty() || k != last) {
       if (std::find(out.begin(), out.end(), k) == out.end()) out.push_back(k);
       last = k;
@@ -150,7 +150,8 @@ int SegmentMap::Insert(const Segment& s, int anchor_keyframe) {
   return target;
 }
 
-std::vector<Segment> SegmentMap::Query(const Eigen::Vector2d& center, double radius_m) const {
+std::vector<Segment> SegmentMap::Query(const Eigen::Vector2d& center, double radius_m,
+                                       int min_observations, int recent_anchor) const {
   const double c = options_.cell_size_m;
   const int x0 = static_cast<int>(std::floor((center.x() - radius_m) / c));
   const int x1 = static_cast<int>(std::floor((center.x() + radius_m) / c));
@@ -171,6 +172,7 @@ std::vector<Segment> SegmentMap::Query(const Eigen::Vector2d& center, double rad
   for (int id : ids) {
     const MapSegment& m = segments_[id];
     if (!m.alive) continue;
+    if (m.observations < min_observations && m.anchor_keyframe < recent_anchor) continue;
     if (PointToSegmentDistance(center, m.segment.start, m.segment.end) <= radius_m) {
       out.push_back(m.segment);
     }

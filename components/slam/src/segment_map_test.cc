@@ -33,7 +33,7 @@ TEST(SegmentMapTest, CollinearPiecesJoinAndBridge) {
   SegmentMap map(CreateSegmentMapOptions());
   map.Insert(Seg(0, 0, 2, 0), 0);
   map.Insert(Seg(3, 0, 5, 0), 0);
-  EXPECT_EQ(map.alive_count(), 2);  // 1 m gap: separate walls (a doorway)
+  EXPECT_EQ(map.alive_count(), 2);           // 1 m gap: separate walls (a doorway)
   map.Insert(Seg(1.9, 0.01, 3.1, 0.01), 1);  // fills the gap: all three become one
   EXPECT_EQ(map.alive_count(), 1);
 }

@@ -1,12 +1,11 @@
 #include "saviour/slam/segment_slam.h"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-
-#include <Eigen/LU>
 
 #include "saviour/slam/segment_index.h"
 
@@ -103,8 +102,7 @@ Eigen::Matrix3d SegmentSlam::MotionPriorInformation(const Pose2& delta, double h
 }
 
 SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
-                                          const std::vector<Segment>& reference,
-                                          const Pose2& prior,
+                                          const std::vector<Segment>& reference, const Pose2& prior,
                                           const Eigen::Matrix3d& prior_information,
                                           const RotationEstimator& rotation,
                                           const TranslationEstimator& translation,
@@ -190,7 +188,8 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
   const double dth = std::abs(NormalizeAngle(rr.pose.theta - prior.theta));
   const bool loop = loop_match;
   const double max_m = loop ? options_.loop_translation_radius_m + 0.5 : options_.max_correction_m;
-  const double max_deg = loop ? options_.loop_rotation_window_deg + 2.0 : options_.max_correction_deg;
+  const double max_deg =
+      loop ? options_.loop_rotation_window_deg + 2.0 : options_.max_correction_deg;
   if (dist > max_m || dth > DegToRad(max_deg)) {
     m.error = "correction too large";
     return m;
@@ -210,10 +209,10 @@ void SegmentSlam::AddKeyframe(const Pose2& pose, const ExtractionResult& extract
     e.from_T_to = graph_.nodes()[id - 1].inverse() * pose;
     // Consecutive keyframes: the matcher's error grows with the step.
     const double d = e.from_T_to.translation().norm();
-    e.information = EdgeInformation(
-        options_.edge_sigma_m + options_.edge_sigma_per_m * d,
-        options_.edge_sigma_deg + options_.edge_sigma_deg_per_m * d +
-            options_.edge_sigma_turn * RadToDeg(std::abs(e.from_T_to.theta)));
+    e.information =
+        EdgeInformation(options_.edge_sigma_m + options_.edge_sigma_per_m * d,
+                        options_.edge_sigma_deg + options_.edge_sigma_deg_per_m * d +
+                            options_.edge_sigma_turn * RadToDeg(std::abs(e.from_T_to.theta)));
     graph_.AddEdge(e);
   }
   keyframe_segments_.push_back(extraction.segments);
@@ -237,8 +236,8 @@ bool SegmentSlam::TryLoopClosure(int k, const ExtractionResult& extraction) {
   for (int i = 0; i + o.loop_min_keyframe_gap <= k; ++i) {
     const double path = keyframe_path_m_[k] - keyframe_path_m_[i];
     if (path < o.loop_min_path_m) continue;
-    const double radius = std::min(o.loop_search_radius_m + o.loop_search_growth * path,
-                                   o.loop_translation_radius_m);
+    const double radius =
+        std::min(o.loop_search_radius_m + o.loop_search_growth * path, o.loop_translation_radius_m);
     const double d = (nodes[i].translation() - current.translation()).norm();
     if (d < radius) candidates.emplace_back(d / radius, i);
   }
@@ -271,8 +270,8 @@ bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extractio
       reference.push_back(TransformSegment(nodes[i], s));
     }
   }
-  const Match m = MatchScan(extraction, reference, current, Eigen::Matrix3d::Zero(),
-                            loop_rotation_, loop_translation_, nullptr);
+  const Match m = MatchScan(extraction, reference, current, Eigen::Matrix3d::Zero(), loop_rotation_,
+                            loop_translation_, nullptr);
   if (!m.ok || m.degenerate || m.match_fraction < o.loop_min_match_fraction ||
       m.rms_m > o.loop_max_rms_m) {
     return false;
@@ -285,11 +284,12 @@ bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extractio
   if (shift > o.loop_max_shift_m + o.loop_max_shift_per_m * path ||
       turn_deg > std::min(o.loop_max_turn_cap_deg,
                           o.loop_max_turn_deg + o.loop_max_turn_deg_per_m * path)) {
-    if (debug_) std::fprintf(stderr, "loop reject %d-%d shift %.2f turn %.2f\n", best, k, shift, turn_deg);
+    if (debug_)
+      std::fprintf(stderr, "loop reject %d-%d shift %.2f turn %.2f\n", best, k, shift, turn_deg);
     return false;
   }
-  if (shift < o.loop_min_correction_m &&
-      std::abs(NormalizeAngle(m.pose.theta - current.theta)) < DegToRad(o.loop_min_correction_deg)) {
+  if (shift < o.loop_min_correction_m && std::abs(NormalizeAngle(m.pose.theta - current.theta)) <
+                                             DegToRad(o.loop_min_correction_deg)) {
     return false;  // already consistent: local matching against the map holds it
   }
   PoseGraphEdge e;
@@ -300,12 +300,15 @@ bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extractio
   e.loop = true;
   last_loop_shift_m_ = shift;
   if (debug_) {
-    std::fprintf(stderr, "loop edge %d-%d shift %.3f m turn %.2f deg scans %d-%d rel %.3f %.3f %.3f frac %.2f rms %.3f\n",
+    std::fprintf(stderr,
+                 "loop edge %d-%d shift %.3f m turn %.2f deg scans %d-%d rel %.3f %.3f %.3f frac "
+                 "%.2f rms %.3f\n",
                  best, k, shift, turn_deg, keyframe_scan_[best], keyframe_scan_[k], e.from_T_to.x,
                  e.from_T_to.y, RadToDeg(e.from_T_to.theta), m.match_fraction, m.rms_m);
   }
   graph_.AddEdge(e);
-  oldest_pending_loop_node_ = pending_loop_edges_ == 0 ? best : std::min(oldest_pending_loop_node_, best);
+  oldest_pending_loop_node_ =
+      pending_loop_edges_ == 0 ? best : std::min(oldest_pending_loop_node_, best);
   ++pending_loop_edges_;
   ++loop_closures_;
   return true;
@@ -333,9 +336,10 @@ void SegmentSlam::OptimizeAndReanchor(bool full) {
   const auto t_opt = Clock::now();
   // Only the part of the graph inside the newest loops moves: keyframes before the oldest
   // pending closure stay fixed, which keeps small local loops cheap.
-  graph_.Optimize(options_.loop_local_optimization && !full
-                      ? std::max(1, oldest_pending_loop_node_ - options_.loop_local_margin_keyframes)
-                      : 0);
+  graph_.Optimize(
+      options_.loop_local_optimization && !full
+          ? std::max(1, oldest_pending_loop_node_ - options_.loop_local_margin_keyframes)
+          : 0);
   const double opt_ms = MsSince(t_opt);
   std::vector<Pose2> correction(before.size());
   for (size_t i = 0; i < before.size(); ++i) {
@@ -369,8 +373,8 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
   Pose2 odometry_delta;
   if (initialized_) {
     odometry_delta = last_odometry_.inverse() * odometry;
-    prior = last_pose_ * (options_.calibrate_odometry ? calibrator_.Correct(odometry_delta)
-                                                      : odometry_delta);
+    prior = last_pose_ *
+            (options_.calibrate_odometry ? calibrator_.Correct(odometry_delta) : odometry_delta);
     path_m_ += odometry_delta.translation().norm();
   }
   last_odometry_ = odometry;
@@ -390,21 +394,25 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
         }
       }
     } else {
-      submap = map_.Query(prior.translation(), options_.submap_radius_m);
+      const int kf = static_cast<int>(graph_.nodes().size());
+      submap = map_.Query(prior.translation(), options_.submap_radius_m,
+                          options_.map_min_observations, kf - options_.map_confirm_keyframes);
     }
-    const Eigen::Matrix3d prior_info = options_.use_motion_prior
-                                           ? MotionPriorInformation(odometry_delta, last_pose_.theta)
-                                           : Eigen::Matrix3d::Zero();
+    const Eigen::Matrix3d prior_info =
+        options_.use_motion_prior ? MotionPriorInformation(odometry_delta, last_pose_.theta)
+                                  : Eigen::Matrix3d::Zero();
     const Match m =
         MatchScan(extraction, submap, prior, prior_info, rotation_, translation_, &result.timings);
     result.match_fraction = m.match_fraction;
     result.match_rms_m = m.rms_m;
     result.degenerate = m.degenerate;
     if (debug_) {
-      std::fprintf(stderr, "scan %zu segs %zu submap %zu rot %.2f tr %.3f %.3f frac %.2f rms %.3f deg %d %s\n",
-                   scans_.size(), extraction.segments.size(), submap.size(),
-                   RadToDeg(m.rotation_rad), m.translation.x(), m.translation.y(),
-                   m.match_fraction, m.rms_m, m.degenerate ? 1 : 0, m.error.c_str());
+      std::fprintf(
+          stderr,
+          "scan %zu segs %zu submap %zu rot %.2f tr %.3f %.3f frac %.2f rms %.3f deg %d %s\n",
+          scans_.size(), extraction.segments.size(), submap.size(), RadToDeg(m.rotation_rad),
+          m.translation.x(), m.translation.y(), m.match_fraction, m.rms_m, m.degenerate ? 1 : 0,
+          m.error.c_str());
     }
     if (m.ok) {
       pose = m.pose;

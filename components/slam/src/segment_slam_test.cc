@@ -1,10 +1,10 @@
 #include "saviour/slam/segment_slam.h"
 
+#include <gtest/gtest.h>
+
 #include <fstream>
 #include <random>
 #include <sstream>
-
-#include <gtest/gtest.h>
 
 #include "saviour/slam/carmen_reader.h"
 #include "saviour/slam/trajectory_metrics.h"

@@ -3,12 +3,11 @@
 #ifndef SAVIOUR_SLAM_SYNTHETIC_WORLD_H_
 #define SAVIOUR_SLAM_SYNTHETIC_WORLD_H_
 
+#include <Eigen/Core>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "saviour/slam/types.h"
 
@@ -25,10 +24,10 @@ inline std::vector<Wall> Room(double x0, double y0, double x1, double y1) {
 
 // An L-shaped room with a pillar: corners of several directions, including a 30 degree wall.
 inline std::vector<Wall> LRoom() {
-  std::vector<Wall> w = {{{0, 0}, {10, 0}},  {{10, 0}, {10, 4}}, {{10, 4}, {5, 4}},
-                         {{5, 4}, {5, 9}},   {{5, 9}, {0, 9}},   {{0, 9}, {0, 0}},
-                         {{2, 5}, {3, 5}},   {{3, 5}, {3, 6}},   {{3, 6}, {2, 6}},
-                         {{2, 6}, {2, 5}},   {{7, 1}, {8.73, 2}}};
+  std::vector<Wall> w = {{{0, 0}, {10, 0}}, {{10, 0}, {10, 4}}, {{10, 4}, {5, 4}},
+                         {{5, 4}, {5, 9}},  {{5, 9}, {0, 9}},   {{0, 9}, {0, 0}},
+                         {{2, 5}, {3, 5}},  {{3, 5}, {3, 6}},   {{3, 6}, {2, 6}},
+                         {{2, 6}, {2, 5}},  {{7, 1}, {8.73, 2}}};
   return w;
 }
 
@@ -36,8 +35,8 @@ inline std::vector<Wall> LRoom() {
 inline std::vector<Wall> Corridor() { return {{{-100, -1}, {100, -1}}, {{-100, 1}, {100, 1}}}; }
 
 // Casts `beams` rays over -90..90 deg (res 180/beams deg, as the CARMEN logs) from `pose`.
-inline LaserScan Cast(const std::vector<Wall>& walls, const Pose2& pose, int beams,
-                      double noise_m, std::mt19937* rng, double max_range_m = 50.0) {
+inline LaserScan Cast(const std::vector<Wall>& walls, const Pose2& pose, int beams, double noise_m,
+                      std::mt19937* rng, double max_range_m = 50.0) {
   LaserScan scan;
   scan.angle_min_rad = -kPi / 2.0;
   scan.angle_increment_rad = DegToRad(beams >= 360 ? 0.5 : 1.0);

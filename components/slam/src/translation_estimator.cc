@@ -32,8 +32,7 @@ std::vector<std::vector<int>> ParallelPairs(const std::vector<Segment>& current,
   return out;
 }
 
-double FitnessWithPairs(const std::vector<Segment>& current,
-                        const std::vector<Segment>& reference,
+double FitnessWithPairs(const std::vector<Segment>& current, const std::vector<Segment>& reference,
                         const std::vector<std::vector<int>>& pairs, const Eigen::Vector2d& shift,
                         double max_distance) {
   double total = 0.0;
@@ -89,7 +88,8 @@ std::vector<Joint> TranslationEstimator::FindJoints(const std::vector<Segment>& 
     for (size_t j = i + 1; j < longs.size(); ++j) {
       const Long& b = longs[j];
       // Extended bounding boxes must overlap for the joint to be near both segments.
-      if (a.lo.x() > b.hi.x() || b.lo.x() > a.hi.x() || a.lo.y() > b.hi.y() || b.lo.y() > a.hi.y()) {
+      if (a.lo.x() > b.hi.x() || b.lo.x() > a.hi.x() || a.lo.y() > b.hi.y() ||
+          b.lo.y() > a.hi.y()) {
         continue;
       }
       const double cr = Cross(a.dir, b.dir);
@@ -130,8 +130,8 @@ TranslationResult TranslationEstimator::Estimate(const std::vector<Segment>& cur
   const TranslationEstimatorOptions& o = options_;
   TranslationResult result;
   const auto pairs = ParallelPairs(current, reference, DegToRad(o.fitness_angle_deg));
-  result.prior_fitness = FitnessWithPairs(current, reference, pairs, Eigen::Vector2d::Zero(),
-                                          o.fitness_distance_m);
+  result.prior_fitness =
+      FitnessWithPairs(current, reference, pairs, Eigen::Vector2d::Zero(), o.fitness_distance_m);
   result.fitness = result.prior_fitness;
 
   const std::vector<Joint> cur_joints = FindJoints(current);

@@ -1,8 +1,8 @@
 #include "saviour/slam/translation_estimator.h"
 
-#include <random>
-
 #include <gtest/gtest.h>
+
+#include <random>
 
 #include "saviour/slam/line_extractor.h"
 #include "synthetic_world.h"

@@ -1,13 +1,12 @@
 // saviour-slam: runs the segment SLAM library over a CARMEN log and writes a TUM trajectory.
 //   saviour-slam run --carmen IN.clf --out OUT.tum [--timing]
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <string>
 #include <vector>
-
-#include <CLI/CLI.hpp>
 
 #include "saviour/slam/carmen_reader.h"
 #include "saviour/slam/segment_slam.h"
@@ -97,6 +96,8 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
               {"loop_local_margin_keyframes", &o->loop_local_margin_keyframes},
               {"loop_optimize_every_keyframes", &o->loop_optimize_every_keyframes},
               {"recent_keyframes", &o->recent_keyframes},
+              {"map_min_observations", &o->map_min_observations},
+              {"map_confirm_keyframes", &o->map_confirm_keyframes},
               {"refiner.iterations", &o->refiner.iterations},
               {"line.min_points", &o->line.min_points}};
   for (const auto& e : ints) {
@@ -124,8 +125,8 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   return false;
 }
 
-int Run(const std::string& carmen_path, const std::string& out_path, bool timing,
-        bool loop_closure, bool online_poses, const std::vector<std::string>& overrides) {
+int Run(const std::string& carmen_path, const std::string& out_path, bool timing, bool loop_closure,
+        bool online_poses, const std::vector<std::string>& overrides) {
   std::ifstream in(carmen_path);
   if (!in) {
     std::cerr << "saviour-slam: cannot open " << carmen_path << "\n";
@@ -168,15 +169,16 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
   }
   out.close();
 
-  std::printf("scans %d\nskipped_lines %d\nunmatched_scans %d\nmap_segments %d\n"
-              "keyframes %d\nloop_closures %d\n",
-              stats.scans, stats.skipped, unmatched, slam.map().alive_count(),
-              slam.num_keyframes(), slam.num_loop_closures());
-  std::printf("odometry_distance_scale %.4f\nodometry_turn_scale %.4f\n"
-              "odometry_curvature_deg_per_m %.3f\n",
-              slam.odometry_calibration().distance_scale(),
-              slam.odometry_calibration().turn_scale(),
-              RadToDeg(slam.odometry_calibration().curvature_rad_per_m()));
+  std::printf(
+      "scans %d\nskipped_lines %d\nunmatched_scans %d\nmap_segments %d\n"
+      "keyframes %d\nloop_closures %d\n",
+      stats.scans, stats.skipped, unmatched, slam.map().alive_count(), slam.num_keyframes(),
+      slam.num_loop_closures());
+  std::printf(
+      "odometry_distance_scale %.4f\nodometry_turn_scale %.4f\n"
+      "odometry_curvature_deg_per_m %.3f\n",
+      slam.odometry_calibration().distance_scale(), slam.odometry_calibration().turn_scale(),
+      RadToDeg(slam.odometry_calibration().curvature_rad_per_m()));
   if (timing) std::printf("%s", FormatTimingTable(slam.timings()).c_str());
   return 0;
 }

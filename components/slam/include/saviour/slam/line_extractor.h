@@ -5,18 +5,17 @@
 #ifndef SAVIOUR_SLAM_LINE_EXTRACTOR_H_
 #define SAVIOUR_SLAM_LINE_EXTRACTOR_H_
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "saviour/slam/types.h"
 
 namespace saviour::slam {
 
 struct LineExtractorOptions {
-  double min_range_m = 0.05;   // ranges <= this are invalid
-  double max_range_m = 40.0;   // ranges >= this (or >= scan.max_range_m) are "no return"
+  double min_range_m = 0.05;  // ranges <= this are invalid
+  double max_range_m = 40.0;  // ranges >= this (or >= scan.max_range_m) are "no return"
   // Point spacing: a gap is fully acceptable up to max(min_gap_m, gap_factor * expected beam
   // spacing at that range) and unacceptable beyond twice that.
   double min_gap_m = 0.15;
@@ -29,11 +28,11 @@ struct LineExtractorOptions {
   double line_distance_per_m = 0.004;
   // The fuzzy memberships are combined by product; a point joins the run if >= this.
   double accept_membership = 0.5;
-  int min_points = 5;            // segments need at least this many points
-  double min_length_m = 0.25;    // and at least this length
-  double max_rms_m = 0.05;       // and a fit no worse than this
-  int min_valid_points = 10;     // scans with fewer valid beams are rejected
-  int min_segments = 1;          // scans yielding fewer segments are rejected
+  int min_points = 5;          // segments need at least this many points
+  double min_length_m = 0.25;  // and at least this length
+  double max_rms_m = 0.05;     // and a fit no worse than this
+  int min_valid_points = 10;   // scans with fewer valid beams are rejected
+  int min_segments = 1;        // scans yielding fewer segments are rejected
 };
 
 // Returns options with the defaults above (the single place a parameter file would be read).
@@ -41,10 +40,10 @@ LineExtractorOptions CreateLineExtractorOptions();
 
 struct ExtractionResult {
   bool ok = false;
-  std::string error;                    // why the scan was rejected, when !ok
-  std::vector<Segment> segments;        // robot frame
-  std::vector<Eigen::Vector2d> points;  // robot-frame points that support a segment
-  std::vector<int> point_segment;       // index into segments for each entry of points
+  std::string error;                          // why the scan was rejected, when !ok
+  std::vector<Segment> segments;              // robot frame
+  std::vector<Eigen::Vector2d> points;        // robot-frame points that support a segment
+  std::vector<int> point_segment;             // index into segments for each entry of points
   std::vector<Eigen::Vector2d> valid_points;  // every valid beam's point, robot frame
   int valid_beams = 0;
 };

@@ -13,8 +13,8 @@ struct OdometryCalibratorOptions {
   double min_samples_distance_m = 5.0;  // no correction before this much matched travel
   double max_scale_error = 0.1;         // scales are clamped to 1 +- this
   double max_curvature_rad_per_m = 0.02;
-  double min_step_m = 0.05;             // shorter steps do not inform the distance scale
-  double forgetting = 0.995;            // per sample, so the estimate follows slow changes
+  double min_step_m = 0.05;   // shorter steps do not inform the distance scale
+  double forgetting = 0.995;  // per sample, so the estimate follows slow changes
 };
 
 class OdometryCalibrator {

@@ -4,9 +4,8 @@
 #ifndef SAVIOUR_SLAM_POSE_GRAPH_H_
 #define SAVIOUR_SLAM_POSE_GRAPH_H_
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "saviour/slam/types.h"
 

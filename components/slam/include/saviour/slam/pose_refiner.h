@@ -6,9 +6,8 @@
 #ifndef SAVIOUR_SLAM_POSE_REFINER_H_
 #define SAVIOUR_SLAM_POSE_REFINER_H_
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "saviour/slam/segment_index.h"
 #include "saviour/slam/types.h"

@@ -3,9 +3,8 @@
 #ifndef SAVIOUR_SLAM_SEGMENT_INDEX_H_
 #define SAVIOUR_SLAM_SEGMENT_INDEX_H_
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "saviour/slam/types.h"
 

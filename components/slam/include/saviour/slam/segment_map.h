@@ -5,32 +5,31 @@
 #ifndef SAVIOUR_SLAM_SEGMENT_MAP_H_
 #define SAVIOUR_SLAM_SEGMENT_MAP_H_
 
+#include <Eigen/Core>
 #include <unordered_map>
 #include <vector>
-
-#include <Eigen/Core>
 
 #include "saviour/slam/types.h"
 
 namespace saviour::slam {
 
 struct SegmentMapOptions {
-  double fuse_angle_deg = 3.0;    // max direction difference to fuse
-  double fuse_distance_m = 0.06;  // max normal distance of the new endpoints to the map line
-  double fuse_gap_m = 0.15;       // segments closer than this along the line are joined
-  double max_fused_weight = 400.0;  // cap so a segment can still follow later evidence
-  double cell_size_m = 2.0;       // spatial hash for queries
+  double fuse_angle_deg = 3.0;          // max direction difference to fuse
+  double fuse_distance_m = 0.06;        // max normal distance of the new endpoints to the map line
+  double fuse_gap_m = 0.15;             // segments closer than this along the line are joined
+  double max_fused_weight = 400.0;      // cap so a segment can still follow later evidence
+  double cell_size_m = 2.0;             // spatial hash for queries
   double reanchor_tolerance_m = 0.005;  // Reanchor leaves segments moving less than this
 };
 
 SegmentMapOptions CreateSegmentMapOptions();
 
 struct MapSegment {
-  Segment segment;          // world frame
-  int anchor_keyframe = -1;  // keyframe whose pose the segment moves with
+  Segment segment;            // world frame
+  int anchor_keyframe = -1;   // keyframe whose pose the segment moves with
   double fused_weight = 0.0;  // accumulated point support
   int observations = 0;
-  bool alive = true;        // false once fused into another segment
+  bool alive = true;  // false once fused into another segment
 };
 
 class SegmentMap {
@@ -42,7 +41,10 @@ class SegmentMap {
   int Insert(const Segment& world_segment, int anchor_keyframe);
 
   // Alive segments with some part within `radius_m` of `center` (world frame), copied.
-  std::vector<Segment> Query(const Eigen::Vector2d& center, double radius_m) const;
+  // With min_observations > 1, segments seen fewer times are left out unless their anchor
+  // keyframe is >= recent_anchor (new walls get a chance before they are confirmed).
+  std::vector<Segment> Query(const Eigen::Vector2d& center, double radius_m,
+                             int min_observations = 1, int recent_anchor = 0) const;
 
   // All segments, dead ones included (check `alive`); ids are indices.
   const std::vector<MapSegment>& segments() const { return segments_; }

@@ -40,8 +40,12 @@ struct SegmentSlamOptions {
   double odometry_sigma_floor_deg = 0.2;
   double odometry_sigma_deg_per_m = 1.0;
 
-  Pose2 robot_from_laser;          // sensor mounting; identity: the laser is the robot origin
-  double submap_radius_m = 15.0;   // map segments this close to the prior are matched against
+  Pose2 robot_from_laser;  // sensor mounting; identity: the laser is the robot origin
+  double submap_radius_m = 15.0;
+  // Map segments seen fewer than this many times are not matched against once they are older
+  // than map_confirm_keyframes (moving people, clutter). 1 disables.
+  int map_min_observations = 1;
+  int map_confirm_keyframes = 10;  // map segments this close to the prior are matched against
   // > 0: match against the raw segments of this many latest keyframes instead of the fused
   // map (an experiment switch).
   int recent_keyframes = 0;
@@ -53,7 +57,7 @@ struct SegmentSlamOptions {
   // Below this match fraction the adjustment is retried from these heading offsets.
   double retry_below_fraction = 0.4;
   std::vector<double> retry_rotations_deg = {-5.0, -2.5, 2.5, 5.0};
-  double max_correction_m = 1.0;     // a match moving the prior farther is rejected
+  double max_correction_m = 1.0;  // a match moving the prior farther is rejected
   double max_correction_deg = 20.0;
   // Relative-pose edge noise (1 sigma) between consecutive keyframes and for loop closures.
   double edge_sigma_m = 0.005;
@@ -77,8 +81,8 @@ struct SegmentSlamOptions {
   double loop_search_radius_m = 2.0;  // candidate keyframes within this of the estimate
   double loop_search_growth = 0.04;   // plus this fraction of the path since the candidate
   int loop_candidates_per_try = 2;
-  int loop_max_candidates = 150;     // translation candidates scored per closure attempt
-  int loop_window_keyframes = 12;     // keyframes each side of the candidate form its map
+  int loop_max_candidates = 150;   // translation candidates scored per closure attempt
+  int loop_window_keyframes = 12;  // keyframes each side of the candidate form its map
   double loop_rotation_window_deg = 12.0;
   double loop_translation_radius_m = 4.0;
   double loop_min_match_fraction = 0.55;
@@ -110,16 +114,16 @@ struct StageTimings {
 };
 
 struct ScanResult {
-  bool matched = false;    // false: the pose is the odometry prediction (see `error`)
-  std::string error;       // why the scan was not matched
-  Pose2 pose;              // world_from_robot, as estimated now
+  bool matched = false;  // false: the pose is the odometry prediction (see `error`)
+  std::string error;     // why the scan was not matched
+  Pose2 pose;            // world_from_robot, as estimated now
   bool keyframe = false;
-  bool loop_closed = false;   // a closure moved the trajectory and the map this call
+  bool loop_closed = false;           // a closure moved the trajectory and the map this call
   std::vector<Segment> new_segments;  // world frame, added to the map by this call
-  int num_segments = 0;         // extracted from the scan
-  double match_fraction = 0.0;  // scan points matched to the map
+  int num_segments = 0;               // extracted from the scan
+  double match_fraction = 0.0;        // scan points matched to the map
   double match_rms_m = 0.0;
-  bool degenerate = false;      // the match left a direction to odometry (e.g. a corridor)
+  bool degenerate = false;  // the match left a direction to odometry (e.g. a corridor)
   StageTimings timings;
 };
 
@@ -192,7 +196,7 @@ class SegmentSlam {
 
   struct ScanRecord {
     double time_s;
-    int anchor;          // keyframe the pose is stored relative to
+    int anchor;  // keyframe the pose is stored relative to
     Pose2 anchor_T_scan;
     bool matched;
   };

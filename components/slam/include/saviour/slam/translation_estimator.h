@@ -7,9 +7,8 @@
 #ifndef SAVIOUR_SLAM_TRANSLATION_ESTIMATOR_H_
 #define SAVIOUR_SLAM_TRANSLATION_ESTIMATOR_H_
 
-#include <vector>
-
 #include <Eigen/Core>
+#include <vector>
 
 #include "saviour/slam/types.h"
 
@@ -44,13 +43,12 @@ struct TranslationResult {
   double fitness = 0.0;        // overlap length (m) at the chosen translation
   double prior_fitness = 0.0;  // overlap length with no shift
   int num_candidates = 0;
-  bool used_joints = false;    // false: no joint pair matched, the prior was kept
+  bool used_joints = false;  // false: no joint pair matched, the prior was kept
 };
 
 class TranslationEstimator {
  public:
-  explicit TranslationEstimator(const TranslationEstimatorOptions& options)
-      : options_(options) {}
+  explicit TranslationEstimator(const TranslationEstimatorOptions& options) : options_(options) {}
 
   // Returns the joints of `segments` (all pairs; O(n^2) in the segment count).
   std::vector<Joint> FindJoints(const std::vector<Segment>& segments) const;

@@ -4,10 +4,9 @@
 #ifndef SAVIOUR_SLAM_TYPES_H_
 #define SAVIOUR_SLAM_TYPES_H_
 
+#include <Eigen/Core>
 #include <cmath>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace saviour::slam {
 
@@ -43,9 +42,9 @@ struct Pose2 {
 struct Segment {
   Eigen::Vector2d start = Eigen::Vector2d::Zero();
   Eigen::Vector2d end = Eigen::Vector2d::Zero();
-  double rms_m = 0.0;    // rms orthogonal residual of the points to the fitted line
-  int num_points = 0;    // points that support the segment
-  double weight = 0.0;   // length / (rms + epsilon): long, clean segments count more
+  double rms_m = 0.0;   // rms orthogonal residual of the points to the fitted line
+  int num_points = 0;   // points that support the segment
+  double weight = 0.0;  // length / (rms + epsilon): long, clean segments count more
 
   double length() const { return (end - start).norm(); }
   Eigen::Vector2d midpoint() const { return 0.5 * (start + end); }
