@@ -40,3 +40,12 @@ endif()
 saviour_benchmark(segment_slam_benchmark
   SRCS benchmark/segment_slam_benchmark.cc
   DEPS saviour_slam)
+
+# The tool end to end on the committed ACES slice (writes a TUM file, prints the summary).
+if(SAVIOUR_BUILD_TESTS)
+  add_test(NAME saviour_slam_tool_runs_on_aces_slice
+    COMMAND saviour-slam run --carmen ${PROJECT_SOURCE_DIR}/tests/data/slam/aces_first150.clf
+            --out ${CMAKE_CURRENT_BINARY_DIR}/aces_first150.tum --timing)
+  set_tests_properties(saviour_slam_tool_runs_on_aces_slice PROPERTIES
+    PASS_REGULAR_EXPRESSION "scans 150" TIMEOUT 60)
+endif()

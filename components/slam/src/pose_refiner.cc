@@ -62,7 +62,12 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
       const double r = n.dot(p - s.start);
       const Eigen::Vector3d j(n.x(), n.y(), n.dot(Eigen::Vector2d(-rp.y(), rp.x())));
       const double ar = std::abs(r);
-      const double w = ar <= o.huber_m ? 1.0 : o.huber_m / ar;
+      double w = ar <= o.huber_m ? 1.0 : o.huber_m / ar;
+      // Far points are noisier (beam width, angular quantisation): down-weight them.
+      if (o.range_weight_scale_m > 0.0) {
+        const double q = sp.point.squaredNorm() / (o.range_weight_scale_m * o.range_weight_scale_m);
+        w /= 1.0 + q;
+      }
       h += w * j * j.transpose();
       g += w * r * j;
       ss += r * r;

@@ -73,6 +73,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
       {"refiner.final_distance_m", &o->refiner.final_distance_m},
       {"refiner.initial_distance_m", &o->refiner.initial_distance_m},
       {"refiner.huber_m", &o->refiner.huber_m},
+      {"refiner.range_weight_scale_m", &o->refiner.range_weight_scale_m},
       {"refiner.angle_tolerance_deg", &o->refiner.angle_tolerance_deg},
       {"refiner.degenerate_ratio", &o->refiner.degenerate_ratio},
       {"map.fuse_angle_deg", &o->map.fuse_angle_deg},
