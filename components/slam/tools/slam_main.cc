@@ -37,6 +37,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
       {"odometry_sigma_floor_deg", &o->odometry_sigma_floor_deg},
       {"odometry_sigma_deg_per_m", &o->odometry_sigma_deg_per_m},
       {"refiner.match_sigma_m", &o->refiner.match_sigma_m},
+      {"refiner.full_trust_fraction", &o->refiner.full_trust_fraction},
       {"keyframe_distance_m", &o->keyframe_distance_m},
       {"keyframe_angle_deg", &o->keyframe_angle_deg},
       {"min_match_fraction", &o->min_match_fraction},

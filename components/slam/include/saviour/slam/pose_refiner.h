@@ -31,6 +31,8 @@ struct PoseRefinerOptions {
   // matched point sqrt(N) times larger): neighbouring residuals are strongly correlated, so
   // N points are not N independent measurements.
   double match_sigma_m = 0.01;
+  // Below this matched fraction the scan term's weight is scaled down proportionally.
+  double full_trust_fraction = 0.5;
 };
 
 PoseRefinerOptions CreatePoseRefinerOptions();

@@ -53,7 +53,7 @@ struct SegmentSlamOptions {
   bool refine_all_points = true;
   double keyframe_distance_m = 0.3;
   double keyframe_angle_deg = 8.0;
-  double min_match_fraction = 0.25;  // else the scan is placed by odometry
+  double min_match_fraction = 0.1;  // else the scan is placed by odometry
   // Below this match fraction the adjustment is retried from these heading offsets.
   double retry_below_fraction = 0.4;
   std::vector<double> retry_rotations_deg = {-5.0, -2.5, 2.5, 5.0};
