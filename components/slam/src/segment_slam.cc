@@ -143,7 +143,7 @@ SegmentSlam::Match SegmentSlam::MatchScan(const ExtractionResult& extraction,
 
   t0 = Clock::now();
   const SegmentIndex index(
-      reference, 0.5,
+      reference, options_.index_cell_m,
       std::hypot(options_.refiner.initial_distance_m, options_.refiner.overlap_margin_m) + 0.02);
   const std::vector<ScanPoint> points = ScanPoints(extraction, options_.refine_all_points);
   // Two starts: the rotation/translation detection result and the plain prior. The detectors

@@ -28,6 +28,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   };
   const Entry doubles[] = {
       {"submap_radius_m", &o->submap_radius_m},
+      {"index_cell_m", &o->index_cell_m},
       {"laser_x_m", &o->robot_from_laser.x},
       {"laser_y_m", &o->robot_from_laser.y},
       {"odometry_sigma_along", &o->odometry_sigma_along},

@@ -42,6 +42,7 @@ struct SegmentSlamOptions {
 
   Pose2 robot_from_laser;  // sensor mounting; identity: the laser is the robot origin
   double submap_radius_m = 15.0;
+  double index_cell_m = 0.5;  // cell of the spatial index the adjustment searches
   // Map segments seen fewer than this many times are not matched against once they are older
   // than map_confirm_keyframes (moving people, clutter). 1 disables.
   int map_min_observations = 1;
