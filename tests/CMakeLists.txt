@@ -20,3 +20,8 @@ add_test(NAME WireTest.Ros2StandardTypesDecodeWithFoxgloveReader
                  ${CMAKE_BINARY_DIR}/bin ${CMAKE_BINARY_DIR}/tests 41
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/wire)
 set_tests_properties(WireTest.Ros2StandardTypesDecodeWithFoxgloveReader PROPERTIES TIMEOUT 180)
+
+# The simulator as a process (saviour-sim through `saviour sim`), observed with the topic tools.
+saviour_test(simulator_process_test SRCS simulator/simulator_process_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 90)
+add_dependencies(simulator_process_test saviour-sim saviour)

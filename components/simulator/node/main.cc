@@ -1,0 +1,139 @@
+// saviour-sim: the Saviour simulator on DDS.
+//
+//   saviour-sim run --world launch_configs/worlds/office.yaml --robots 2 --domain-base 10
+//   saviour-sim check launch_configs/worlds/collapsed_building.yaml
+//
+// `run` takes the standard node arguments too (--dds, --qos-file, --params-file, -p name:=value,
+// --log-level); simulator parameters are listed in components/simulator/README.md.
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "saviour/simulator/world_file.h"
+#include "sim_node.h"
+#include "sim_options.h"
+
+namespace {
+
+using saviour::simulator::World;
+
+void PrintSummary(const World& world) {
+  saviour::simulator::Vec2 lo, hi;
+  world.Bounds(&lo, &hi);
+  std::printf("world '%s' (%s): %.1f x %.1f m, %zu segments, %zu doors, %zu victims, %zu robot "
+              "starts, station at (%.2f, %.2f), radio n = %.2f\n",
+              world.name.c_str(), world.source.c_str(), hi.x() - lo.x(), hi.y() - lo.y(),
+              world.segments.size(), world.doors.size(), world.victims.size(),
+              world.robot_starts.size(), world.station_position.x(), world.station_position.y(),
+              world.radio.path_loss_exponent);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "saviour-sim: the Saviour simulator — robots, laser, odometry, battery, radio and clock.\n"
+      "Domains: the station's is --domain-base, robot k's (robot1 = 1) is --domain-base + k."};
+  app.require_subcommand(1);
+
+  std::string world_path;
+  int robots = 1, domain_base = 0;
+  uint64_t seed = 1;
+  double real_time_factor = 1.0, duration_s = 0;
+  int beams = 0;
+  CLI::App* run = app.add_subcommand("run", "Run a world and publish it on DDS");
+  run->add_option("--world", world_path, "World file (launch_configs/worlds/*.yaml)")->required();
+  run->add_option("--robots", robots, "Number of robots (extra ones start near the station)")
+      ->check(CLI::Range(1, 64));
+  run->add_option("--domain-base", domain_base, "Station domain; robot k uses base + k")
+      ->check(CLI::Range(0, 200));
+  run->add_option("--seed", seed, "Random seed: same seed and commands, same run");
+  run->add_option("--real-time-factor", real_time_factor,
+                  "Simulated seconds per wall second; 0 = as fast as possible")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--duration", duration_s, "Simulated seconds to run, then exit; 0 = forever")
+      ->check(CLI::NonNegativeNumber);
+  run->add_option("--beams", beams, "Laser beams over 180 degrees (2..1081; default 181)");
+  run->allow_extras();
+  run->footer(
+      "Node arguments: --dds VENDOR --qos-file F --params-file F -p name:=value --log-level L\n"
+      "Parameters (-p): seed, step_s, scan_rate_hz, odometry_rate_hz, radio_rate_hz,\n"
+      "laser.beams, laser.range_max_m, laser.range_noise_stddev_m, drive.max_linear_mps,\n"
+      "odometry.*, battery.* ... (components/simulator/README.md). Flags win over -p.");
+
+  std::string check_path;
+  CLI::App* check = app.add_subcommand("check", "Load a world file, report errors or a summary");
+  check->add_option("world", check_path, "World file")->required();
+
+  CLI11_PARSE(app, argc, argv);
+
+  if (*check) {
+    auto world = saviour::simulator::LoadWorldFile(check_path);
+    if (!world.ok()) {
+      std::cerr << "error: " << world.status().message() << "\n";
+      return 1;
+    }
+    PrintSummary(world.value());
+    return 0;
+  }
+
+  std::vector<std::string> extras = run->remaining();
+  std::vector<const char*> node_argv{argv[0]};
+  for (const auto& e : extras) node_argv.push_back(e.c_str());
+  saviour::dds::NodeOptions defaults;
+  defaults.name = "simulator";
+  auto node_options = saviour::dds::ParseNodeArguments(static_cast<int>(node_argv.size()),
+                                                       node_argv.data(), defaults);
+  if (!node_options.ok()) {
+    std::cerr << "error: " << node_options.status().message() << "\n";
+    return 2;
+  }
+  saviour::simulator::SimulationOptions defaults_sim;
+  auto options = saviour::simulator::SimulationOptionsFromParameters(
+      node_options.value().parameters, defaults_sim);
+  if (!options.ok()) {
+    std::cerr << "error: " << options.status().message() << "\n";
+    return 2;
+  }
+  if (run->count("--robots")) options.value().robots = robots;
+  if (run->count("--seed")) options.value().seed = seed;
+  if (beams) options.value().laser.beams = beams;
+
+  auto world = saviour::simulator::LoadWorldFile(world_path);
+  if (!world.ok()) {
+    std::cerr << "error: " << world.status().message() << "\n";
+    return 1;
+  }
+  auto simulation =
+      saviour::simulator::Simulation::Create(std::move(world).value(), options.value());
+  if (!simulation.ok()) {
+    std::cerr << "error: " << simulation.status().message() << "\n";
+    return 1;
+  }
+  PrintSummary(simulation.value()->world());
+
+  saviour::simulator::SimNodeOptions sim_node_options;
+  sim_node_options.domain_base = domain_base;
+  sim_node_options.real_time_factor = real_time_factor;
+  sim_node_options.duration_s = duration_s;
+  sim_node_options.node = std::move(node_options).value();
+  auto node = saviour::simulator::SimNode::Create(std::move(simulation).value(), sim_node_options);
+  if (!node.ok()) {
+    std::cerr << "error: " << node.status().message() << "\n";
+    return 1;
+  }
+  const auto& sim = node.value()->simulation();
+  std::printf("domains: station %d", domain_base);
+  for (int k = 0; k < sim.robot_count(); ++k) {
+    std::printf(", %s %d", sim.robot_id(k).c_str(), node.value()->RobotDomain(k));
+  }
+  std::printf("\nrunning (seed %llu, real-time factor %g)\n",
+              static_cast<unsigned long long>(sim.options().seed), real_time_factor);
+  std::fflush(stdout);
+  const double wall_s = node.value()->Run();
+  const double sim_s = sim.time_ns() * 1e-9;
+  std::printf("simulated %.2f s in %.2f s wall time (real-time factor %.2f)\n", sim_s, wall_s,
+              wall_s > 0 ? sim_s / wall_s : 0.0);
+  return 0;
+}
