@@ -41,3 +41,9 @@ saviour_executable(saviour-sim SRCS node/main.cc DEPS saviour_simulator_node CLI
 saviour_test(simulator_node_test
   SRCS node/conversion_test.cc node/sim_options_test.cc
   DEPS saviour_simulator_node)
+
+# Real-time factor and CPU per robot (RESULTS.md).
+saviour_benchmark(simulator_benchmark SRCS bench/simulator_benchmark.cc DEPS saviour_simulator)
+if(TARGET simulator_benchmark)
+  target_compile_definitions(simulator_benchmark PRIVATE SAVIOUR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
