@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <fstream>
-#include <thread>
 #include <nlohmann/json.hpp>
+#include <thread>
 
 #include "subprocess.h"
 
@@ -27,8 +27,8 @@ nlohmann::json FirstJsonLine(const std::string& out) {
 // The acceptance line: `saviour topic echo /robot1/scan --domain <robot1's domain>`
 // shows live scans from a simulator started from the command line.
 TEST(SimulatorProcessTest, TopicEchoShowsALiveScan) {
-  Subprocess sim(Args({kSaviour, "sim", "run", "--world", kWorlds + "/office.yaml", "--robots",
-                       "2", "--domain-base", "100", "--duration", "60"}));
+  Subprocess sim(Args({kSaviour, "sim", "run", "--world", kWorlds + "/office.yaml", "--robots", "2",
+                       "--domain-base", "100", "--duration", "60"}));
   ASSERT_TRUE(sim.WaitForOutput("running", 20s)) << sim.err();
   EXPECT_NE(sim.out().find("domains: station 100, robot1 101, robot2 102"), std::string::npos)
       << sim.out();
@@ -54,9 +54,9 @@ TEST(SimulatorProcessTest, CmdVelDrivesTheRobotAndGroundTruthShowsIt) {
                        "--domain-base", "103", "--duration", "60"}));
   ASSERT_TRUE(sim.WaitForOutput("running", 20s)) << sim.err();
   // 3 s of 0.5 m/s at 10 Hz in robot1's domain (104).
-  auto pub = RunProcess(Args({kSaviour, "topic", "pub", "/robot1/cmd_vel", "geometry_msgs/msg/Twist",
-                              "{linear: {x: 0.5}}", "--qos", "teleop", "--rate", "10", "--count",
-                              "30", "--domain", "104"}),
+  auto pub = RunProcess(Args({kSaviour, "topic", "pub", "/robot1/cmd_vel",
+                              "geometry_msgs/msg/Twist", "{linear: {x: 0.5}}", "--qos", "teleop",
+                              "--rate", "10", "--count", "30", "--domain", "104"}),
                         30s);
   ASSERT_EQ(pub.exit_code, 0) << pub.err;
   // Let the watchdog stop the robot, then read the truth in the station domain.
@@ -76,9 +76,9 @@ TEST(SimulatorProcessTest, CmdVelDrivesTheRobotAndGroundTruthShowsIt) {
 }
 
 TEST(SimulatorProcessTest, EveryRobotTopicIsOnItsOwnDomain) {
-  Subprocess sim(Args({kSaviour, "sim", "run", "--world", kWorlds + "/test_room.yaml",
-                       "--robots", "2", "--domain-base", "105", "--duration", "60",
-                       "--real-time-factor", "2"}));
+  Subprocess sim(
+      Args({kSaviour, "sim", "run", "--world", kWorlds + "/test_room.yaml", "--robots", "2",
+            "--domain-base", "105", "--duration", "60", "--real-time-factor", "2"}));
   ASSERT_TRUE(sim.WaitForOutput("running", 20s)) << sim.err();
   auto robot2 = RunProcess(Args({kSaviour, "topic", "list", "-t", "--domain", "107"}), 20s);
   for (const char* topic :
@@ -89,8 +89,8 @@ TEST(SimulatorProcessTest, EveryRobotTopicIsOnItsOwnDomain) {
   }
   EXPECT_EQ(robot2.out.find("/robot1/scan"), std::string::npos) << robot2.out;
   EXPECT_EQ(robot2.out.find("/sim/ground_truth"), std::string::npos) << robot2.out;
-  auto matrix = RunProcess(Args({kSaviour, "topic", "echo", "/sim/signal_matrix", "--domain",
-                                 "106", "--count", "1", "--json", "--timeout", "20"}),
+  auto matrix = RunProcess(Args({kSaviour, "topic", "echo", "/sim/signal_matrix", "--domain", "106",
+                                 "--count", "1", "--json", "--timeout", "20"}),
                            30s);
   ASSERT_EQ(matrix.exit_code, 0) << matrix.err;
   const auto m = FirstJsonLine(matrix.out);
@@ -108,17 +108,17 @@ TEST(SimulatorProcessTest, MalformedWorldFileIsReportedWithFileAndLine) {
   EXPECT_EQ(check.exit_code, 1);
   EXPECT_NE(check.err.find(path + ":3: walls[0].to: expected [x, y]"), std::string::npos)
       << check.err;
-  auto run = RunProcess(Args({kSaviour, "sim", "run", "--world", path, "--domain-base", "108"}),
-                        20s);
+  auto run =
+      RunProcess(Args({kSaviour, "sim", "run", "--world", path, "--domain-base", "108"}), 20s);
   EXPECT_EQ(run.exit_code, 1);
   EXPECT_NE(run.err.find(":3: walls[0].to"), std::string::npos) << run.err;
 }
 
 TEST(SimulatorProcessTest, AsFastAsPossibleRunsFasterThanRealTimeAndExits) {
-  auto run = RunProcess(Args({kSaviour, "sim", "run", "--world", kWorlds + "/office.yaml",
-                              "--robots", "4", "--domain-base", "109", "--duration", "20",
-                              "--real-time-factor", "0"}),
-                        60s);
+  auto run =
+      RunProcess(Args({kSaviour, "sim", "run", "--world", kWorlds + "/office.yaml", "--robots", "4",
+                       "--domain-base", "109", "--duration", "20", "--real-time-factor", "0"}),
+                 60s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("simulated 20.00 s"), std::string::npos) << run.out;
   const size_t at = run.out.find("(real-time factor ");

@@ -27,7 +27,8 @@ void FillLaserScan(const Laser& laser, const std::vector<float>& ranges_m, int64
   scan->header().frame_id(robot_id + "/laser");
   const LaserOptions& o = laser.options();
   scan->angle_min(static_cast<float>(laser.angle_min_rad()));
-  scan->angle_max(static_cast<float>(laser.angle_min_rad() + (o.beams - 1) * laser.angle_increment_rad()));
+  scan->angle_max(
+      static_cast<float>(laser.angle_min_rad() + (o.beams - 1) * laser.angle_increment_rad()));
   scan->angle_increment(static_cast<float>(laser.angle_increment_rad()));
   scan->time_increment(0.0f);  // all beams are cast at the same instant
   scan->scan_time(static_cast<float>(scan_period_s));

@@ -10,7 +10,8 @@ namespace {
 World Room() {
   World world;
   world.name = "room";
-  world.segments = {{{{0, 0}, {10, 0}}}, {{{10, 0}, {10, 8}}}, {{{10, 8}, {0, 8}}}, {{{0, 8}, {0, 0}}}};
+  world.segments = {
+      {{{0, 0}, {10, 0}}}, {{{10, 0}, {10, 8}}}, {{{10, 8}, {0, 8}}}, {{{0, 8}, {0, 0}}}};
   world.robot_starts = {{"robot1", {2, 4, 0.5}}};
   world.victims = {{"v1", {7, 7}, 0, Posture::kStanding, 1}};
   return world;
@@ -62,8 +63,8 @@ TEST(ConversionTest, OdometryBatterySignalsAndGroundTruth) {
   EXPECT_LT(battery.current(), 0.0f);
   EXPECT_TRUE(battery.present());
 
-  const auto matrix = ToSignalMatrix({"robot1", "station"}, {0, -60, -61, 0}, {1, 1, 1, 1},
-                                     -93, sim->time_ns());
+  const auto matrix =
+      ToSignalMatrix({"robot1", "station"}, {0, -60, -61, 0}, {1, 1, 1, 1}, -93, sim->time_ns());
   EXPECT_EQ(matrix.node_ids().size(), 2u);
   EXPECT_EQ(matrix.signal_dbm()[1], -60.0f);
   EXPECT_EQ(matrix.link_cutoff_dbm(), -93.0f);
@@ -73,7 +74,8 @@ TEST(ConversionTest, OdometryBatterySignalsAndGroundTruth) {
   EXPECT_EQ(truth.robots()[0].robot_id(), "robot1");
   EXPECT_NEAR(truth.robots()[0].pose().position().x(), sim->truth(0).pose.x_m, 1e-12);
   ASSERT_EQ(truth.victims().size(), 1u);
-  EXPECT_EQ(truth.victims()[0].posture(), saviour_msgs::msg::VictimTruth_Constants::POSTURE_STANDING);
+  EXPECT_EQ(truth.victims()[0].posture(),
+            saviour_msgs::msg::VictimTruth_Constants::POSTURE_STANDING);
   EXPECT_EQ(truth.header().frame_id(), "world");
 }
 

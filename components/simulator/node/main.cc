@@ -21,12 +21,12 @@ using saviour::simulator::World;
 void PrintSummary(const World& world) {
   saviour::simulator::Vec2 lo, hi;
   world.Bounds(&lo, &hi);
-  std::printf("world '%s' (%s): %.1f x %.1f m, %zu segments, %zu doors, %zu victims, %zu robot "
-              "starts, station at (%.2f, %.2f), radio n = %.2f\n",
-              world.name.c_str(), world.source.c_str(), hi.x() - lo.x(), hi.y() - lo.y(),
-              world.segments.size(), world.doors.size(), world.victims.size(),
-              world.robot_starts.size(), world.station_position.x(), world.station_position.y(),
-              world.radio.path_loss_exponent);
+  std::printf(
+      "world '%s' (%s): %.1f x %.1f m, %zu segments, %zu doors, %zu victims, %zu robot "
+      "starts, station at (%.2f, %.2f), radio n = %.2f\n",
+      world.name.c_str(), world.source.c_str(), hi.x() - lo.x(), hi.y() - lo.y(),
+      world.segments.size(), world.doors.size(), world.victims.size(), world.robot_starts.size(),
+      world.station_position.x(), world.station_position.y(), world.radio.path_loss_exponent);
 }
 
 }  // namespace

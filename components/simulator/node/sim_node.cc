@@ -29,8 +29,8 @@ Status SimNode::Init() {
     auto clock = domain.node->CreatePublisher<rosgraph_msgs::msg::Clock>("/clock", "clock");
     if (!clock.ok()) return clock.status();
     domain.clock = clock.value();
-    auto matrix =
-        domain.node->CreatePublisher<saviour_msgs::msg::SignalMatrix>("/sim/signal_matrix", "state");
+    auto matrix = domain.node->CreatePublisher<saviour_msgs::msg::SignalMatrix>(
+        "/sim/signal_matrix", "state");
     if (!matrix.ok()) return matrix.status();
     domain.signal_matrix = matrix.value();
     executor_.Add(*domain.node);
@@ -77,8 +77,7 @@ double SimNode::Run() {
   using Clock = std::chrono::steady_clock;
   const Clock::time_point start = Clock::now();
   const int64_t end_ns = static_cast<int64_t>(options_.duration_s * 1e9);
-  while (!dds::Executor::ShutdownRequested() &&
-         (end_ns <= 0 || simulation_->time_ns() < end_ns)) {
+  while (!dds::Executor::ShutdownRequested() && (end_ns <= 0 || simulation_->time_ns() < end_ns)) {
     executor_.SpinOnce(std::chrono::nanoseconds(0));
     simulation_->Step(this);
     if (options_.real_time_factor > 0) {

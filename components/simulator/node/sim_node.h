@@ -15,10 +15,10 @@
 namespace saviour::simulator {
 
 struct SimNodeOptions {
-  int domain_base = 0;         // the station's domain; robot k (1-based) gets domain_base + k
+  int domain_base = 0;            // the station's domain; robot k (1-based) gets domain_base + k
   double real_time_factor = 1.0;  // simulated s per wall s; 0: as fast as possible
-  double duration_s = 0;       // simulated seconds to run; 0: until SIGINT/SIGTERM
-  dds::NodeOptions node;       // backend, QoS file, log level; name and domain are set per node
+  double duration_s = 0;          // simulated seconds to run; 0: until SIGINT/SIGTERM
+  dds::NodeOptions node;          // backend, QoS file, log level; name and domain are set per node
 };
 
 class SimNode : public SimulationListener {

@@ -36,7 +36,9 @@ class Builder {
     Wall(a + dir * (start + o_.door_width_m), b);
   }
 
-  void Wall(const Vec2& a, const Vec2& b) { world_->segments.push_back({{a, b}, SurfaceKind::kWall}); }
+  void Wall(const Vec2& a, const Vec2& b) {
+    world_->segments.push_back({{a, b}, SurfaceKind::kWall});
+  }
 
   // Splits `room` recursively; each dividing wall gets a door, so every room is reachable.
   void Split(const Rect& room) {

@@ -25,10 +25,10 @@ double ClearanceAt(const Vec2& p, double search_m, const SegmentIndex& index,
 WheelMotion StepDiffDrive(const DriveLimits& limits, const VelocityCommand& command, double dt_s,
                           const SegmentIndex& index, const std::vector<Circle>& others,
                           DriveState* state) {
-  const double v_target = std::clamp(command.linear_mps, -limits.max_linear_mps,
-                                     limits.max_linear_mps);
-  const double w_target = std::clamp(command.angular_radps, -limits.max_angular_radps,
-                                     limits.max_angular_radps);
+  const double v_target =
+      std::clamp(command.linear_mps, -limits.max_linear_mps, limits.max_linear_mps);
+  const double w_target =
+      std::clamp(command.angular_radps, -limits.max_angular_radps, limits.max_angular_radps);
   const double v = Approach(state->linear_mps, v_target, limits.max_linear_accel_mps2 * dt_s);
   const double w = Approach(state->angular_radps, w_target, limits.max_angular_accel_radps2 * dt_s);
 

@@ -39,8 +39,8 @@ TEST(GeometryTest, RayCircle) {
 
 TEST(GeometryTest, SegmentsIntersectIncludingTouching) {
   EXPECT_TRUE(SegmentsIntersect({{0, 0}, {2, 2}}, {{0, 2}, {2, 0}}));
-  EXPECT_TRUE(SegmentsIntersect({{0, 0}, {2, 0}}, {{2, 0}, {2, 5}}));  // shared end point
-  EXPECT_TRUE(SegmentsIntersect({{0, 0}, {4, 0}}, {{2, 0}, {6, 0}}));  // collinear overlap
+  EXPECT_TRUE(SegmentsIntersect({{0, 0}, {2, 0}}, {{2, 0}, {2, 5}}));   // shared end point
+  EXPECT_TRUE(SegmentsIntersect({{0, 0}, {4, 0}}, {{2, 0}, {6, 0}}));   // collinear overlap
   EXPECT_FALSE(SegmentsIntersect({{0, 0}, {4, 0}}, {{5, 0}, {6, 0}}));  // collinear apart
   EXPECT_FALSE(SegmentsIntersect({{0, 0}, {2, 0}}, {{1, 0.1}, {1, 3}}));
 }

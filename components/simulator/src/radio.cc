@@ -25,8 +25,7 @@ double RadioModel::SignalDbm(const Vec2& a, const Vec2& b) const {
 }
 
 void RadioModel::Measure(const std::vector<Vec2>& nodes, std::mt19937_64* rng,
-                         std::vector<float>* signal_dbm,
-                         std::vector<float>* delivery_ratio) const {
+                         std::vector<float>* signal_dbm, std::vector<float>* delivery_ratio) const {
   const size_t n = nodes.size();
   signal_dbm->assign(n * n, 0.0f);
   delivery_ratio->assign(n * n, 1.0f);

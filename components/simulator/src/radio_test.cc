@@ -45,7 +45,11 @@ TEST(RadioTest, CountsWallsOnTheLineOfSightOnly) {
   segments.push_back({{{6, -1}, {6, 1}}, SurfaceKind::kDebris});
   segments.push_back({{{9, -1}, {9, 2}}, SurfaceKind::kDoor});
   segments.push_back({{{3, -10}, {3, 0.5}}, SurfaceKind::kWall});
-  segments.push_back({{{4, -1}, {4.5, -1}, }, SurfaceKind::kObstacle});
+  segments.push_back({{
+                          {4, -1},
+                          {4.5, -1},
+                      },
+                      SurfaceKind::kObstacle});
   const SegmentIndex index(segments);
   const RadioModel model(Usarsim(1), index);
   EXPECT_EQ(model.WallsBetween({0, 1}, {10, 1}), 4);  // 2, 5, 8 and the door

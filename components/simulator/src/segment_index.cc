@@ -77,8 +77,7 @@ int SegmentIndex::CellY(double y) const {
   return static_cast<int>(std::floor((y - origin_.y()) / cell_size_m_));
 }
 
-double SegmentIndex::CastRay(const Vec2& origin, const Vec2& direction,
-                             double max_range_m) const {
+double SegmentIndex::CastRay(const Vec2& origin, const Vec2& direction, double max_range_m) const {
   double best = max_range_m;
   Traverse(origin, origin + direction * max_range_m, [&](int cell, double t_exit) {
     for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {

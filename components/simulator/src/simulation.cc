@@ -74,9 +74,9 @@ Result<std::unique_ptr<Simulation>> Simulation::Create(World world,
 }
 
 Status Simulation::PlaceRobots() {
-  std::vector<RobotStart> starts(world_.robot_starts.begin(),
-                                 world_.robot_starts.begin() +
-                                     std::min<size_t>(options_.robots, world_.robot_starts.size()));
+  std::vector<RobotStart> starts(
+      world_.robot_starts.begin(),
+      world_.robot_starts.begin() + std::min<size_t>(options_.robots, world_.robot_starts.size()));
   // More robots than start poses: free spots on a spiral around the station.
   const double r = options_.drive.radius_m;
   auto free = [&](const Vec2& p) {
@@ -94,7 +94,8 @@ Status Simulation::PlaceRobots() {
     std::string id;
     do {
       id = "robot" + std::to_string(next_number++);
-    } while (std::any_of(starts.begin(), starts.end(), [&](const RobotStart& s) { return s.id == id; }));
+    } while (
+        std::any_of(starts.begin(), starts.end(), [&](const RobotStart& s) { return s.id == id; }));
     starts.push_back({id, {p.x(), p.y(), 0.0}});
   }
   if (static_cast<int>(starts.size()) < options_.robots) {
@@ -106,8 +107,8 @@ Status Simulation::PlaceRobots() {
     Odometry odometry(options_.odometry, &rng);
     DriveState drive;
     drive.pose = starts[k].pose;
-    robots_.push_back(Robot{starts[k].id, starts[k].pose, drive, rng, odometry,
-                            Battery(options_.battery), {}, -1, {}});
+    robots_.push_back(Robot{
+        starts[k].id, starts[k].pose, drive, rng, odometry, Battery(options_.battery), {}, -1, {}});
     radio_node_ids_.push_back(starts[k].id);
   }
   radio_node_ids_.push_back("station");
@@ -154,7 +155,8 @@ void Simulation::Step(SimulationListener* listener) {
       MarkExplored(robot);
       if (listener) listener->OnScan(k, time_ns_, robot.ranges_m);
     }
-    if (listener && steps_ % odometry_every_ == 0) listener->OnOdometry(k, time_ns_, robot.odometry);
+    if (listener && steps_ % odometry_every_ == 0)
+      listener->OnOdometry(k, time_ns_, robot.odometry);
     if (listener && steps_ % battery_every_ == 0) listener->OnBattery(k, time_ns_, robot.battery);
   }
   if (options_.radio_enabled && steps_ % radio_every_ == 0) {

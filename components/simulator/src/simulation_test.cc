@@ -13,7 +13,10 @@ World Room() {
   World world;
   world.name = "room";
   const double w = 10, h = 8;
-  world.segments = {{{{0, 0}, {w, 0}}}, {{{w, 0}, {w, h}}}, {{{w, h}, {0, h}}}, {{{0, h}, {0, 0}}},
+  world.segments = {{{{0, 0}, {w, 0}}},
+                    {{{w, 0}, {w, h}}},
+                    {{{w, h}, {0, h}}},
+                    {{{0, h}, {0, 0}}},
                     {{{5, 2}, {5, 6}}}};
   world.station_position = {1, 1};
   world.robot_starts = {{"robot1", {2, 4, 0}}, {"robot2", {8, 4, M_PI}}};

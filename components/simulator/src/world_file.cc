@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -174,7 +173,8 @@ class Parser {
                "min_room_m", "max_room_m", "door_width_m", "victims", "robot_starts"});
     const std::string kind = String(Required(node, "kind", w), w + ".kind");
     if (kind != "random_building") {
-      Fail(node["kind"], "generator.kind: unknown generator '" + kind + "' (known: random_building)");
+      Fail(node["kind"],
+           "generator.kind: unknown generator '" + kind + "' (known: random_building)");
     }
     BuildingOptions o;
     o.width_m = Positive(node, "width_m", w, o.width_m);
@@ -211,10 +211,9 @@ class Parser {
     if (root["radio"]) Radio(root["radio"], &world.radio);
     if (root["station"]) world.station_position = Point(root["station"], "station");
 
-    const std::pair<const char*, SurfaceKind> shapes[] = {
-        {"walls", SurfaceKind::kWall},
-        {"obstacles", SurfaceKind::kObstacle},
-        {"debris", SurfaceKind::kDebris}};
+    const std::pair<const char*, SurfaceKind> shapes[] = {{"walls", SurfaceKind::kWall},
+                                                          {"obstacles", SurfaceKind::kObstacle},
+                                                          {"debris", SurfaceKind::kDebris}};
     for (const auto& [key, kind] : shapes) {
       const YAML::Node list = root[key];
       if (!list) continue;

@@ -97,9 +97,10 @@ TEST(WorldFileTest, MissingFileIsAnError) {
 }
 
 TEST(WorldFileTest, GeneratorSectionBuildsARandomBuilding) {
-  auto world = ParseWorld("name: big\ngenerator: {kind: random_building, width_m: 60, "
-                          "height_m: 50, seed: 3, victims: 5, robot_starts: 2}\n",
-                          "big.yaml");
+  auto world = ParseWorld(
+      "name: big\ngenerator: {kind: random_building, width_m: 60, "
+      "height_m: 50, seed: 3, victims: 5, robot_starts: 2}\n",
+      "big.yaml");
   ASSERT_TRUE(world.ok()) << world.status().message();
   EXPECT_EQ(world->name, "big");
   EXPECT_EQ(world->victims.size(), 5u);

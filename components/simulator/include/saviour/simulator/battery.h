@@ -7,9 +7,9 @@
 namespace saviour::simulator {
 
 struct BatteryOptions {
-  double capacity_ah = 21.6;          // P2AT: three 12 V 7.2 Ah lead-acid packs
-  double initial_fraction = 1.0;      // charge at start, [0, 1]
-  double idle_power_w = 20.0;         // electronics, sensors, radio
+  double capacity_ah = 21.6;      // P2AT: three 12 V 7.2 Ah lead-acid packs
+  double initial_fraction = 1.0;  // charge at start, [0, 1]
+  double idle_power_w = 20.0;     // electronics, sensors, radio
   double drive_power_w_per_mps = 40.0;
   double turn_power_w_per_radps = 10.0;
   double full_voltage_v = 12.8;

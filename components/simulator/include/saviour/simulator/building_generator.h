@@ -17,7 +17,7 @@ struct BuildingOptions {
   uint64_t seed = 1;
   double corridor_spacing_m = 25;  // centre to centre
   double corridor_width_m = 3;
-  double min_room_m = 4;            // rooms are split until both sides are below max_room_m
+  double min_room_m = 4;  // rooms are split until both sides are below max_room_m
   double max_room_m = 9;
   double door_width_m = 1.0;
   int victims = 40;

@@ -1,7 +1,7 @@
 // Differential-drive kinematics with Pioneer P2AT-like limits and collision: a robot is a disc;
 // a step that would bring it closer to a wall or another robot than its radius does not
-// translate it (it may still turn), its velocities drop to zero, and a new contact is counted. Pure functions on plain state;
-// thread-compatible.
+// translate it (it may still turn), its velocities drop to zero, and a new contact is counted. Pure
+// functions on plain state; thread-compatible.
 #ifndef SAVIOUR_SIMULATOR_DIFF_DRIVE_H_
 #define SAVIOUR_SIMULATOR_DIFF_DRIVE_H_
 

@@ -15,12 +15,12 @@
 namespace saviour::simulator {
 
 struct LaserOptions {
-  int beams = 181;                  // 2..1081, evenly spread over fov_rad, first at -fov/2
+  int beams = 181;  // 2..1081, evenly spread over fov_rad, first at -fov/2
   double fov_rad = M_PI;
   double range_min_m = 0.1;
   double range_max_m = 20.0;
   double range_noise_stddev_m = 0.01;
-  double mount_forward_m = 0.0;     // sensor position in front of the robot's centre
+  double mount_forward_m = 0.0;  // sensor position in front of the robot's centre
 };
 
 // Checks the options; an error names the bad field.

@@ -13,10 +13,10 @@
 namespace saviour::simulator {
 
 struct OdometryNoise {
-  double linear_scale_stddev = 0.01;       // systematic, fraction of distance
-  double angular_scale_stddev = 0.02;      // systematic, fraction of angle turned
-  double linear_stddev_m_per_sqrt_m = 0.01;  // random, per sqrt(m) driven
-  double yaw_stddev_rad_per_sqrt_m = 0.005;  // random heading drift from driving
+  double linear_scale_stddev = 0.01;          // systematic, fraction of distance
+  double angular_scale_stddev = 0.02;         // systematic, fraction of angle turned
+  double linear_stddev_m_per_sqrt_m = 0.01;   // random, per sqrt(m) driven
+  double yaw_stddev_rad_per_sqrt_m = 0.005;   // random heading drift from driving
   double yaw_stddev_rad_per_sqrt_rad = 0.01;  // random heading error from turning
 };
 
@@ -28,8 +28,8 @@ class Odometry {
   // Integrates one step of wheel motion lasting dt_s (> 0); noise from `rng`.
   void Update(const WheelMotion& wheels, double dt_s, std::mt19937_64* rng);
 
-  const Pose2& pose() const { return pose_; }            // odom frame
-  double linear_mps() const { return linear_mps_; }      // measured, base frame
+  const Pose2& pose() const { return pose_; }        // odom frame
+  double linear_mps() const { return linear_mps_; }  // measured, base frame
   double angular_radps() const { return angular_radps_; }
   double linear_scale() const { return linear_scale_; }  // 1 + systematic error
   double angular_scale() const { return angular_scale_; }

@@ -25,7 +25,7 @@
 namespace saviour::simulator {
 
 struct SimulationOptions {
-  int robots = 1;        // the world's first start poses; more are placed near the station
+  int robots = 1;  // the world's first start poses; more are placed near the station
   uint64_t seed = 1;
   double step_s = 0.01;  // /clock ticks once per step
   DriveLimits drive;
@@ -40,7 +40,7 @@ struct SimulationOptions {
   double command_timeout_s = 0.5;  // no command for this long: the robot stops
   bool laser_enabled = true;
   bool radio_enabled = true;
-  double coverage_cell_m = 0.5;    // resolution of the explored-area estimate
+  double coverage_cell_m = 0.5;  // resolution of the explored-area estimate
 };
 
 // Receives what a step produces. Callbacks run inside Simulation::Step(); references are valid
@@ -49,7 +49,8 @@ class SimulationListener {
  public:
   virtual ~SimulationListener() = default;
   virtual void OnClock(int64_t /*time_ns*/) {}
-  virtual void OnScan(int /*robot*/, int64_t /*stamp_ns*/, const std::vector<float>& /*ranges_m*/) {}
+  virtual void OnScan(int /*robot*/, int64_t /*stamp_ns*/, const std::vector<float>& /*ranges_m*/) {
+  }
   virtual void OnOdometry(int /*robot*/, int64_t /*stamp_ns*/, const Odometry& /*odometry*/) {}
   virtual void OnBattery(int /*robot*/, int64_t /*stamp_ns*/, const Battery& /*battery*/) {}
   // signal_dbm and delivery_ratio: n x n row-major over radio_node_ids().

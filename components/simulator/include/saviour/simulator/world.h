@@ -27,8 +27,8 @@ enum class Posture : uint8_t { kLying = 0, kSitting = 1, kStanding = 2 };
 
 struct Victim {
   std::string id;
-  Vec2 position{0, 0};   // m, world frame
-  double yaw_rad = 0;    // the way the head points (lying) or the body faces
+  Vec2 position{0, 0};  // m, world frame
+  double yaw_rad = 0;   // the way the head points (lying) or the body faces
   Posture posture = Posture::kLying;
   int appearance_id = 0;  // which texture the camera draws the victim with
 };
@@ -47,14 +47,14 @@ struct RobotStart {
 
 // USARSim's WSS propagation model (radio.h); the defaults are USARSim's.
 struct RadioParameters {
-  double p0_dbm = -49.67;            // signal at the reference distance
-  double d0_m = 2.0;                 // reference distance
-  double path_loss_exponent = 1.0;   // n, set per world
+  double p0_dbm = -49.67;              // signal at the reference distance
+  double d0_m = 2.0;                   // reference distance
+  double path_loss_exponent = 1.0;     // n, set per world
   double wall_attenuation_db = 6.325;  // WAF, per wall crossed
-  int max_walls = 5;                 // Wmax: walls beyond this add nothing
-  double cutoff_dbm = -93.0;         // a link exists only while signal >= this
-  double noise_stddev_db = 2.0;      // Gaussian noise of one measurement
-  double lossy_margin_db = 6.0;      // delivery ratio ramps 0 -> 1 from cutoff to cutoff + this
+  int max_walls = 5;                   // Wmax: walls beyond this add nothing
+  double cutoff_dbm = -93.0;           // a link exists only while signal >= this
+  double noise_stddev_db = 2.0;        // Gaussian noise of one measurement
+  double lossy_margin_db = 6.0;        // delivery ratio ramps 0 -> 1 from cutoff to cutoff + this
 };
 
 struct World {
