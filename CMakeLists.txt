@@ -29,6 +29,17 @@ find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
+# OpenCV (simulator camera I/O, victim detection): Debian's per-module -dev packages ship no
+# CMake config (only the full libopencv-dev does), so the modules are found one by one.
+find_path(OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+add_library(saviour_opencv INTERFACE)
+target_include_directories(saviour_opencv SYSTEM INTERFACE ${OPENCV_INCLUDE_DIR})
+foreach(module objdetect imgcodecs imgproc core)
+  find_library(OPENCV_${module}_LIBRARY opencv_${module} REQUIRED)
+  target_link_libraries(saviour_opencv INTERFACE ${OPENCV_${module}_LIBRARY})
+endforeach()
+find_path(OPENCV_HAARCASCADES_DIR haarcascade_frontalface_default.xml
+          PATHS /usr/share/opencv4/haarcascades /usr/share/opencv/haarcascades)
 if(SAVIOUR_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

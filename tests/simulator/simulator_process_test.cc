@@ -1,5 +1,6 @@
 // saviour-sim as a real process on real Fast DDS, observed with the `saviour topic` tools.
-// Each test uses its own domains (100-119) so CTest can run them in parallel.
+// Each test uses its own domains (100-115 of the simulator's 100-119) so CTest can run them in
+// parallel: a run with N robots takes --domain-base .. --domain-base + N.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -84,7 +85,9 @@ TEST(SimulatorProcessTest, EveryRobotTopicIsOnItsOwnDomain) {
   for (const char* topic :
        {"/clock [rosgraph_msgs/msg/Clock]", "/robot2/scan [sensor_msgs/msg/LaserScan]",
         "/robot2/odom [nav_msgs/msg/Odometry]", "/robot2/battery [sensor_msgs/msg/BatteryState]",
-        "/sim/signal_matrix [saviour_msgs/msg/SignalMatrix]"}) {
+        "/sim/signal_matrix [saviour_msgs/msg/SignalMatrix]",
+        "/robot2/camera/image [sensor_msgs/msg/Image]",
+        "/robot2/camera/image/compressed [sensor_msgs/msg/CompressedImage]"}) {
     EXPECT_NE(robot2.out.find(topic), std::string::npos) << topic << " in\n" << robot2.out;
   }
   EXPECT_EQ(robot2.out.find("/robot1/scan"), std::string::npos) << robot2.out;
@@ -99,6 +102,22 @@ TEST(SimulatorProcessTest, EveryRobotTopicIsOnItsOwnDomain) {
   EXPECT_EQ(m["signal_dbm"][0], 0.0);
   // robot1 (2, 4) to robot2 (2, 6): 2 m, no wall, so about P0 = -49.67 dBm plus noise.
   EXPECT_NEAR(m["signal_dbm"][1].get<double>(), -49.67, 10.0);
+}
+
+TEST(SimulatorProcessTest, CameraPublishesAJpegOfTheRobotsView) {
+  Subprocess sim(Args({kSaviour, "sim", "run", "--world", kWorlds + "/office.yaml", "--domain-base",
+                       "109", "--duration", "60"}));
+  ASSERT_TRUE(sim.WaitForOutput("running", 20s)) << sim.err();
+  auto echo = RunProcess(Args({kSaviour, "topic", "echo", "/robot1/camera/image/compressed",
+                               "--domain", "110", "--count", "1", "--json", "--timeout", "20"}),
+                         30s);
+  ASSERT_EQ(echo.exit_code, 0) << echo.err;
+  const auto image = FirstJsonLine(echo.out);
+  EXPECT_EQ(image["format"], "jpeg");
+  EXPECT_EQ(image["header"]["frame_id"], "robot1/camera");
+  ASSERT_GT(image["data"].size(), 1000u);
+  EXPECT_EQ(image["data"][0], 0xFF);  // JPEG start-of-image marker
+  EXPECT_EQ(image["data"][1], 0xD8);
 }
 
 TEST(SimulatorProcessTest, MalformedWorldFileIsReportedWithFileAndLine) {
@@ -117,7 +136,7 @@ TEST(SimulatorProcessTest, MalformedWorldFileIsReportedWithFileAndLine) {
 TEST(SimulatorProcessTest, AsFastAsPossibleRunsFasterThanRealTimeAndExits) {
   auto run =
       RunProcess(Args({kSaviour, "sim", "run", "--world", kWorlds + "/office.yaml", "--robots", "4",
-                       "--domain-base", "109", "--duration", "20", "--real-time-factor", "0"}),
+                       "--domain-base", "111", "--duration", "20", "--real-time-factor", "0"}),
                  60s);
   ASSERT_EQ(run.exit_code, 0) << run.err;
   EXPECT_NE(run.out.find("simulated 20.00 s"), std::string::npos) << run.out;

@@ -1,13 +1,16 @@
 // Cost of simulating: real-time factor on one core and CPU per robot, for 1, 4 and 16 robots
-// with laser, odometry and radio, robots wandering (turn away from walls ahead). Library only,
+// with laser, odometry and radio, camera off and on, robots wandering (turn away from walls
+// ahead); and the cost of one camera frame, rendered and JPEG-encoded. The simulation itself,
 // no DDS. Results and the command line: components/simulator/RESULTS.md.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
 
+#include "conversion.h"
 #include "saviour/simulator/simulation.h"
 #include "saviour/simulator/world_file.h"
+#include "textures.h"
 
 namespace saviour::simulator {
 namespace {
@@ -31,10 +34,19 @@ class Wanderer : public SimulationListener {
   std::vector<float> front_m_;
 };
 
+std::vector<RgbaTexture> Textures() {
+  auto textures = LoadVictimTextures(std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/textures");
+  return textures.ok() ? std::move(textures).value() : std::vector<RgbaTexture>{};
+}
+
+Result<World> Load(const std::string& name) {
+  return LoadWorldFile(std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/worlds/" + name +
+                       ".yaml");
+}
+
 void BM_Simulate(benchmark::State& state) {
   const std::string world_name = kWorlds[state.range(0)];
-  auto world = LoadWorldFile(std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/worlds/" +
-                             world_name + ".yaml");
+  auto world = Load(world_name);
   if (!world.ok()) {
     state.SkipWithError(world.status().message().c_str());
     return;
@@ -42,7 +54,8 @@ void BM_Simulate(benchmark::State& state) {
   SimulationOptions options;
   options.robots = static_cast<int>(state.range(1));
   options.laser.beams = static_cast<int>(state.range(2));
-  auto sim = Simulation::Create(std::move(world).value(), options);
+  options.camera_enabled = state.range(3) != 0;
+  auto sim = Simulation::Create(std::move(world).value(), options, Textures());
   if (!sim.ok()) {
     state.SkipWithError(sim.status().message().c_str());
     return;
@@ -69,12 +82,35 @@ void BM_Simulate(benchmark::State& state) {
   state.counters["collisions"] = collisions;
 }
 
-// Args: world index, robots, laser beams.
+// Args: world index, robots, laser beams, camera on.
 BENCHMARK(BM_Simulate)
-    ->ArgNames({"world", "robots", "beams"})
-    ->ArgsProduct({{0, 1, 2}, {1, 4, 16}, {181}})
-    ->Args({0, 16, 1081})
+    ->ArgNames({"world", "robots", "beams", "camera"})
+    ->ArgsProduct({{0, 1, 2}, {1, 4, 16}, {181}, {0, 1}})
+    ->Args({0, 16, 1081, 0})
     ->Unit(benchmark::kMillisecond);
+
+// One 320x240 frame from robot1's start in the office, looking along the corridor with a
+// victim in view (placed 2 m ahead), then the JPEG the station gets.
+void BM_CameraFrame(benchmark::State& state) {
+  auto world = Load("office");
+  if (!world.ok()) {
+    state.SkipWithError(world.status().message().c_str());
+    return;
+  }
+  const Pose2 pose = world.value().robot_starts[0].pose;
+  world.value().victims.push_back(
+      {"bench", {pose.x_m + 2.2, pose.y_m}, M_PI, Posture::kSitting, 0});
+  const SegmentIndex index(world.value().segments);
+  const Camera camera(CameraOptions{}, Textures());
+  RgbImage image;
+  const bool jpeg = state.range(0) != 0;
+  for (auto _ : state) {
+    camera.Render(world.value(), index, pose, &image);
+    if (jpeg) benchmark::DoNotOptimize(ToCompressedImage(image, 0, "robot1", 80));
+    benchmark::DoNotOptimize(image.rgb.data());
+  }
+}
+BENCHMARK(BM_CameraFrame)->ArgName("jpeg")->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace saviour::simulator

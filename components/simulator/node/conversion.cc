@@ -1,6 +1,8 @@
 #include "conversion.h"
 
 #include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 namespace saviour::simulator {
 
@@ -124,6 +126,33 @@ saviour_msgs::msg::GroundTruth ToGroundTruth(const Simulation& simulation, int64
     msg.victims().push_back(victim);
   }
   msg.explored_area_m2(simulation.explored_area_m2());
+  return msg;
+}
+
+sensor_msgs::msg::Image ToImage(const RgbImage& image, int64_t stamp_ns,
+                                const std::string& robot_id) {
+  sensor_msgs::msg::Image msg;
+  msg.header().stamp(ToTime(stamp_ns));
+  msg.header().frame_id(robot_id + "/camera");
+  msg.width(static_cast<uint32_t>(image.width));
+  msg.height(static_cast<uint32_t>(image.height));
+  msg.encoding("rgb8");
+  msg.is_bigendian(0);
+  msg.step(static_cast<uint32_t>(image.width * 3));
+  msg.data(image.rgb);
+  return msg;
+}
+
+sensor_msgs::msg::CompressedImage ToCompressedImage(const RgbImage& image, int64_t stamp_ns,
+                                                    const std::string& robot_id, int quality) {
+  sensor_msgs::msg::CompressedImage msg;
+  msg.header().stamp(ToTime(stamp_ns));
+  msg.header().frame_id(robot_id + "/camera");
+  msg.format("jpeg");
+  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  cv::imencode(".jpg", bgr, msg.data(), {cv::IMWRITE_JPEG_QUALITY, quality});
   return msg;
 }
 

@@ -34,6 +34,14 @@ saviour_msgs::msg::SignalMatrix ToSignalMatrix(const std::vector<std::string>& n
 
 saviour_msgs::msg::GroundTruth ToGroundTruth(const Simulation& simulation, int64_t stamp_ns);
 
+// rgb8, frame "<robot>/camera" (optical: z forward, x right, y down).
+sensor_msgs::msg::Image ToImage(const RgbImage& image, int64_t stamp_ns,
+                                const std::string& robot_id);
+
+// JPEG at `quality` (1..100), format "jpeg".
+sensor_msgs::msg::CompressedImage ToCompressedImage(const RgbImage& image, int64_t stamp_ns,
+                                                    const std::string& robot_id, int quality);
+
 // A Twist as a drive command (linear.x, angular.z); non-finite values give a stop.
 VelocityCommand FromTwist(const geometry_msgs::msg::Twist& twist);
 

@@ -8,11 +8,13 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 
 #include "saviour/simulator/world_file.h"
 #include "sim_node.h"
 #include "sim_options.h"
+#include "textures.h"
 
 namespace {
 
@@ -41,7 +43,8 @@ int main(int argc, char** argv) {
   int robots = 1, domain_base = 0;
   uint64_t seed = 1;
   double real_time_factor = 1.0, duration_s = 0;
-  int beams = 0;
+  int beams = 0, jpeg_quality = 80;
+  std::string textures_dir;
   CLI::App* run = app.add_subcommand("run", "Run a world and publish it on DDS");
   run->add_option("--world", world_path, "World file (launch_configs/worlds/*.yaml)")->required();
   run->add_option("--robots", robots, "Number of robots (extra ones start near the station)")
@@ -55,6 +58,11 @@ int main(int argc, char** argv) {
   run->add_option("--duration", duration_s, "Simulated seconds to run, then exit; 0 = forever")
       ->check(CLI::NonNegativeNumber);
   run->add_option("--beams", beams, "Laser beams over 180 degrees (2..1081; default 181)");
+  run->add_option("--textures", textures_dir,
+                  "Folder of victim_*.png appearances; default: the world's ../textures")
+      ->check(CLI::ExistingDirectory);
+  run->add_option("--jpeg-quality", jpeg_quality, "CompressedImage quality")
+      ->check(CLI::Range(1, 100));
   run->allow_extras();
   run->footer(
       "Node arguments: --dds VENDOR --qos-file F --params-file F -p name:=value --log-level L\n"
@@ -105,8 +113,21 @@ int main(int argc, char** argv) {
     std::cerr << "error: " << world.status().message() << "\n";
     return 1;
   }
-  auto simulation =
-      saviour::simulator::Simulation::Create(std::move(world).value(), options.value());
+  std::vector<saviour::simulator::RgbaTexture> textures;
+  if (options.value().camera_enabled) {
+    if (textures_dir.empty()) {
+      textures_dir =
+          (std::filesystem::path(world_path).parent_path() / ".." / "textures").lexically_normal();
+    }
+    auto loaded = saviour::simulator::LoadVictimTextures(textures_dir);
+    if (!loaded.ok()) {
+      std::cerr << "error: " << loaded.status().message() << " (see --textures)\n";
+      return 1;
+    }
+    textures = std::move(loaded).value();
+  }
+  auto simulation = saviour::simulator::Simulation::Create(std::move(world).value(),
+                                                           options.value(), std::move(textures));
   if (!simulation.ok()) {
     std::cerr << "error: " << simulation.status().message() << "\n";
     return 1;
@@ -117,6 +138,7 @@ int main(int argc, char** argv) {
   sim_node_options.domain_base = domain_base;
   sim_node_options.real_time_factor = real_time_factor;
   sim_node_options.duration_s = duration_s;
+  sim_node_options.jpeg_quality = jpeg_quality;
   sim_node_options.node = std::move(node_options).value();
   auto node = saviour::simulator::SimNode::Create(std::move(simulation).value(), sim_node_options);
   if (!node.ok()) {

@@ -56,6 +56,16 @@ Status SimNode::Init() {
         node.CreatePublisher<sensor_msgs::msg::BatteryState>(prefix + "/battery", "sensor_data");
     if (!battery.ok()) return battery.status();
     io.battery = battery.value();
+    if (simulation_->options().camera_enabled) {
+      auto image =
+          node.CreatePublisher<sensor_msgs::msg::Image>(prefix + "/camera/image", "sensor_data");
+      if (!image.ok()) return image.status();
+      io.image = image.value();
+      auto compressed = node.CreatePublisher<sensor_msgs::msg::CompressedImage>(
+          prefix + "/camera/image/compressed", "sensor_data");
+      if (!compressed.ok()) return compressed.status();
+      io.compressed = compressed.value();
+    }
     // Runs on the executor, i.e. between steps on the thread that steps the simulation.
     auto cmd_vel = node.CreateSubscription<geometry_msgs::msg::Twist>(
         prefix + "/cmd_vel", "teleop",
@@ -115,6 +125,17 @@ void SimNode::OnBattery(int robot, int64_t stamp_ns, const Battery& battery) {
   Report(robots_[robot].battery->Publish(
              ToBatteryState(battery, stamp_ns, simulation_->robot_id(robot))),
          "battery");
+}
+
+void SimNode::OnImage(int robot, int64_t stamp_ns, const RgbImage& image, bool raw,
+                      bool compressed) {
+  RobotIo& io = robots_[robot];
+  const std::string& id = simulation_->robot_id(robot);
+  if (raw) Report(io.image->Publish(ToImage(image, stamp_ns, id)), "camera/image");
+  if (compressed) {
+    Report(io.compressed->Publish(ToCompressedImage(image, stamp_ns, id, options_.jpeg_quality)),
+           "camera/image/compressed");
+  }
 }
 
 void SimNode::OnRadio(int64_t stamp_ns, const std::vector<float>& signal_dbm,

@@ -18,6 +18,7 @@ struct SimNodeOptions {
   int domain_base = 0;            // the station's domain; robot k (1-based) gets domain_base + k
   double real_time_factor = 1.0;  // simulated s per wall s; 0: as fast as possible
   double duration_s = 0;          // simulated seconds to run; 0: until SIGINT/SIGTERM
+  int jpeg_quality = 80;          // CompressedImage
   dds::NodeOptions node;          // backend, QoS file, log level; name and domain are set per node
 };
 
@@ -37,6 +38,8 @@ class SimNode : public SimulationListener {
   void OnScan(int robot, int64_t stamp_ns, const std::vector<float>& ranges_m) override;
   void OnOdometry(int robot, int64_t stamp_ns, const Odometry& odometry) override;
   void OnBattery(int robot, int64_t stamp_ns, const Battery& battery) override;
+  void OnImage(int robot, int64_t stamp_ns, const RgbImage& image, bool raw,
+               bool compressed) override;
   void OnRadio(int64_t stamp_ns, const std::vector<float>& signal_dbm,
                const std::vector<float>& delivery_ratio) override;
   void OnGroundTruth(int64_t stamp_ns) override;
@@ -51,6 +54,8 @@ class SimNode : public SimulationListener {
     std::shared_ptr<dds::Publisher<sensor_msgs::msg::LaserScan>> scan;
     std::shared_ptr<dds::Publisher<nav_msgs::msg::Odometry>> odom;
     std::shared_ptr<dds::Publisher<sensor_msgs::msg::BatteryState>> battery;
+    std::shared_ptr<dds::Publisher<sensor_msgs::msg::Image>> image;
+    std::shared_ptr<dds::Publisher<sensor_msgs::msg::CompressedImage>> compressed;
     std::shared_ptr<dds::Subscription<geometry_msgs::msg::Twist>> cmd_vel;
     sensor_msgs::msg::LaserScan scan_message;  // reused between scans
   };

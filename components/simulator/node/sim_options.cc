@@ -45,6 +45,7 @@ Result<SimulationOptions> SimulationOptionsFromParameters(const dds::Parameters&
   number("command_timeout_s", &o.command_timeout_s);
   flag("laser_enabled", &o.laser_enabled);
   flag("radio_enabled", &o.radio_enabled);
+  flag("camera_enabled", &o.camera_enabled);
   number("coverage_cell_m", &o.coverage_cell_m);
   integer("laser.beams", &o.laser.beams);
   number("laser.fov_rad", &o.laser.fov_rad);
@@ -62,6 +63,16 @@ Result<SimulationOptions> SimulationOptionsFromParameters(const dds::Parameters&
   number("odometry.linear_stddev_m_per_sqrt_m", &o.odometry.linear_stddev_m_per_sqrt_m);
   number("odometry.yaw_stddev_rad_per_sqrt_m", &o.odometry.yaw_stddev_rad_per_sqrt_m);
   number("odometry.yaw_stddev_rad_per_sqrt_rad", &o.odometry.yaw_stddev_rad_per_sqrt_rad);
+  integer("camera.width", &o.camera.width);
+  integer("camera.height", &o.camera.height);
+  number("camera.horizontal_fov_rad", &o.camera.horizontal_fov_rad);
+  number("camera.height_m", &o.camera.height_m);
+  number("camera.mount_forward_m", &o.camera.mount_forward_m);
+  number("camera.max_range_m", &o.camera.max_range_m);
+  number("camera.image_rate_hz", &o.camera.image_rate_hz);
+  number("camera.compressed_rate_hz", &o.camera.compressed_rate_hz);
+  number("camera.ambient", &o.camera.ambient);
+  number("camera.light_range_m", &o.camera.light_range_m);
   number("battery.capacity_ah", &o.battery.capacity_ah);
   number("battery.initial_fraction", &o.battery.initial_fraction);
   number("battery.idle_power_w", &o.battery.idle_power_w);

@@ -91,6 +91,28 @@ double SegmentIndex::CastRay(const Vec2& origin, const Vec2& direction, double m
   return best;
 }
 
+void SegmentIndex::RayHits(const Vec2& origin, const Vec2& direction, double max_range_m,
+                           std::vector<RayHit>* hits) const {
+  hits->clear();
+  Traverse(origin, origin + direction * max_range_m, [&](int cell, double) {
+    for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+      const uint32_t i = cell_items_[k];
+      auto t = RaySegmentDistance(origin, direction, segments_[i].segment);
+      if (t && *t < max_range_m) hits->push_back({*t, i});
+    }
+    return true;
+  });
+  // A segment spanning several cells is found in each of them.
+  std::sort(hits->begin(), hits->end(), [](const RayHit& a, const RayHit& b) {
+    return a.segment != b.segment ? a.segment < b.segment : a.distance_m < b.distance_m;
+  });
+  hits->erase(std::unique(hits->begin(), hits->end(),
+                          [](const RayHit& a, const RayHit& b) { return a.segment == b.segment; }),
+              hits->end());
+  std::sort(hits->begin(), hits->end(),
+            [](const RayHit& a, const RayHit& b) { return a.distance_m < b.distance_m; });
+}
+
 double SegmentIndex::Clearance(const Vec2& point, double search_radius_m) const {
   double best = search_radius_m;
   const int x0 = std::max(0, CellX(point.x() - search_radius_m));

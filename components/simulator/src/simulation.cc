@@ -41,22 +41,30 @@ Status Validate(const SimulationOptions& o) {
     return Status::Error("drive limits must be > 0");
   }
   if (!(o.coverage_cell_m > 0)) return Status::Error("coverage_cell_m must be > 0");
+  for (double rate : {o.camera.image_rate_hz, o.camera.compressed_rate_hz}) {
+    if (rate > 1 / o.step_s) return Status::Error("camera rates must be at most one per step");
+  }
+  if (Status s = Validate(o.camera); !s.ok()) return s;
   return Validate(o.laser);
 }
 
-Simulation::Simulation(World world, const SimulationOptions& options)
+Simulation::Simulation(World world, const SimulationOptions& options,
+                       std::vector<RgbaTexture> victim_textures)
     : world_(std::move(world)),
       options_(options),
       index_(world_.segments, 1.0),
       laser_(options.laser),
       radio_(world_.radio, index_),
+      camera_(options.camera, std::move(victim_textures)),
       radio_rng_(Stream(options.seed, kRadioStream, 0)),
       step_ns_(std::llround(options.step_s * 1e9)),
       scan_every_(EverySteps(options.scan_rate_hz, options.step_s)),
       odometry_every_(EverySteps(options.odometry_rate_hz, options.step_s)),
       battery_every_(EverySteps(options.battery_rate_hz, options.step_s)),
       radio_every_(EverySteps(options.radio_rate_hz, options.step_s)),
-      truth_every_(EverySteps(options.ground_truth_rate_hz, options.step_s)) {
+      truth_every_(EverySteps(options.ground_truth_rate_hz, options.step_s)),
+      image_every_(EverySteps(options.camera.image_rate_hz, options.step_s)),
+      compressed_every_(EverySteps(options.camera.compressed_rate_hz, options.step_s)) {
   Vec2 lo, hi;
   world_.Bounds(&lo, &hi);
   coverage_origin_ = lo;
@@ -66,9 +74,11 @@ Simulation::Simulation(World world, const SimulationOptions& options)
 }
 
 Result<std::unique_ptr<Simulation>> Simulation::Create(World world,
-                                                       const SimulationOptions& options) {
+                                                       const SimulationOptions& options,
+                                                       std::vector<RgbaTexture> victim_textures) {
   if (Status s = Validate(options); !s.ok()) return s;
-  std::unique_ptr<Simulation> sim(new Simulation(std::move(world), options));
+  std::unique_ptr<Simulation> sim(
+      new Simulation(std::move(world), options, std::move(victim_textures)));
   if (Status s = sim->PlaceRobots(); !s.ok()) return s;
   return sim;
 }
@@ -158,6 +168,12 @@ void Simulation::Step(SimulationListener* listener) {
     if (listener && steps_ % odometry_every_ == 0)
       listener->OnOdometry(k, time_ns_, robot.odometry);
     if (listener && steps_ % battery_every_ == 0) listener->OnBattery(k, time_ns_, robot.battery);
+    const bool raw = steps_ % image_every_ == 0, compressed = steps_ % compressed_every_ == 0;
+    // Frames are rendered only for a listener: they are pure output, no state depends on them.
+    if (listener && options_.camera_enabled && (raw || compressed)) {
+      camera_.Render(world_, index_, robot.drive.pose, &image_);
+      listener->OnImage(k, time_ns_, image_, raw, compressed);
+    }
   }
   if (options_.radio_enabled && steps_ % radio_every_ == 0) {
     std::vector<Vec2> nodes;

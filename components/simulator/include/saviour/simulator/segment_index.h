@@ -29,6 +29,14 @@ class SegmentIndex {
   template <class Predicate>
   int CountCrossings(const Vec2& a, const Vec2& b, Predicate counts) const;
 
+  struct RayHit {
+    double distance_m;
+    uint32_t segment;  // index into segments()
+  };
+  // Every segment the ray meets within max_range_m, nearest first, each segment once.
+  void RayHits(const Vec2& origin, const Vec2& direction, double max_range_m,
+               std::vector<RayHit>* hits) const;
+
   // Distance from `point` to the nearest segment, or `search_radius_m` if none is closer.
   double Clearance(const Vec2& point, double search_radius_m) const;
 

@@ -15,6 +15,7 @@
 
 #include "saviour/dds/status.h"
 #include "saviour/simulator/battery.h"
+#include "saviour/simulator/camera.h"
 #include "saviour/simulator/diff_drive.h"
 #include "saviour/simulator/laser.h"
 #include "saviour/simulator/odometry.h"
@@ -32,6 +33,7 @@ struct SimulationOptions {
   LaserOptions laser;
   OdometryNoise odometry;
   BatteryOptions battery;
+  CameraOptions camera;
   double scan_rate_hz = 10;
   double odometry_rate_hz = 20;
   double battery_rate_hz = 1;
@@ -40,6 +42,7 @@ struct SimulationOptions {
   double command_timeout_s = 0.5;  // no command for this long: the robot stops
   bool laser_enabled = true;
   bool radio_enabled = true;
+  bool camera_enabled = true;
   double coverage_cell_m = 0.5;  // resolution of the explored-area estimate
 };
 
@@ -53,6 +56,9 @@ class SimulationListener {
   }
   virtual void OnOdometry(int /*robot*/, int64_t /*stamp_ns*/, const Odometry& /*odometry*/) {}
   virtual void OnBattery(int /*robot*/, int64_t /*stamp_ns*/, const Battery& /*battery*/) {}
+  // A camera frame; `raw` / `compressed` say which of the two image topics is due.
+  virtual void OnImage(int /*robot*/, int64_t /*stamp_ns*/, const RgbImage& /*image*/, bool /*raw*/,
+                       bool /*compressed*/) {}
   // signal_dbm and delivery_ratio: n x n row-major over radio_node_ids().
   virtual void OnRadio(int64_t /*stamp_ns*/, const std::vector<float>& /*signal_dbm*/,
                        const std::vector<float>& /*delivery_ratio*/) {}
@@ -65,8 +71,10 @@ Status Validate(const SimulationOptions& options);
 
 class Simulation {
  public:
-  // Fails on invalid options or when robots cannot be placed.
-  static Result<std::unique_ptr<Simulation>> Create(World world, const SimulationOptions& options);
+  // Fails on invalid options or when robots cannot be placed. `victim_textures` are the
+  // camera's victim appearances (Camera).
+  static Result<std::unique_ptr<Simulation>> Create(World world, const SimulationOptions& options,
+                                                    std::vector<RgbaTexture> victim_textures = {});
 
   // Sets robot's velocity command; it holds for command_timeout_s of simulated time.
   void SetCommand(int robot, const VelocityCommand& command);
@@ -88,6 +96,7 @@ class Simulation {
   const SegmentIndex& index() const { return index_; }
   const Laser& laser() const { return laser_; }
   const RadioModel& radio() const { return radio_; }
+  const Camera& camera() const { return camera_; }
   const SimulationOptions& options() const { return options_; }
   // Floor area (m^2) some robot's laser has swept so far.
   double explored_area_m2() const;
@@ -105,7 +114,8 @@ class Simulation {
     std::vector<float> ranges_m;
   };
 
-  Simulation(World world, const SimulationOptions& options);
+  Simulation(World world, const SimulationOptions& options,
+             std::vector<RgbaTexture> victim_textures);
   Status PlaceRobots();
   std::vector<Circle> OtherRobots(int robot) const;
   void MarkExplored(const Robot& robot);
@@ -115,6 +125,8 @@ class Simulation {
   SegmentIndex index_;
   Laser laser_;
   RadioModel radio_;
+  Camera camera_;
+  RgbImage image_;
   std::mt19937_64 radio_rng_;
   std::vector<Robot> robots_;
   std::vector<std::string> radio_node_ids_;
@@ -122,6 +134,7 @@ class Simulation {
   int64_t step_ns_;
   int64_t steps_ = 0;
   int scan_every_, odometry_every_, battery_every_, radio_every_, truth_every_;
+  int image_every_, compressed_every_;
   std::vector<float> signal_dbm_, delivery_ratio_;
   // Explored-area grid over the world's bounds.
   Vec2 coverage_origin_{0, 0};
