@@ -11,12 +11,16 @@ TEST(SimOptionsTest, ParametersSetNestedFields) {
   ASSERT_TRUE(p.SetFromArgument("laser.range_noise_stddev_m:=0.02").ok());
   ASSERT_TRUE(p.SetFromArgument("seed:=99").ok());
   ASSERT_TRUE(p.SetFromArgument("radio_enabled:=false").ok());
+  ASSERT_TRUE(p.SetFromArgument("camera.width:=160").ok());
+  ASSERT_TRUE(p.SetFromArgument("camera_enabled:=false").ok());
   auto o = SimulationOptionsFromParameters(p, {});
   ASSERT_TRUE(o.ok()) << o.status().message();
   EXPECT_EQ(o->laser.beams, 1081);
   EXPECT_EQ(o->laser.range_noise_stddev_m, 0.02);
   EXPECT_EQ(o->seed, 99u);
   EXPECT_FALSE(o->radio_enabled);
+  EXPECT_EQ(o->camera.width, 160);
+  EXPECT_FALSE(o->camera_enabled);
 }
 
 TEST(SimOptionsTest, UnknownWrongTypeOrInvalidParametersAreErrors) {
