@@ -1,5 +1,5 @@
 // saviour-sim as a real process on real Fast DDS, observed with the `saviour topic` tools.
-// Each test uses its own domains (100-115 of the simulator's 100-119) so CTest can run them in
+// Each test uses its own domains (100-117 of the simulator's 100-119) so CTest can run them in
 // parallel: a run with N robots takes --domain-base .. --domain-base + N.
 #include <gtest/gtest.h>
 
@@ -118,6 +118,28 @@ TEST(SimulatorProcessTest, CameraPublishesAJpegOfTheRobotsView) {
   ASSERT_GT(image["data"].size(), 1000u);
   EXPECT_EQ(image["data"][0], 0xFF);  // JPEG start-of-image marker
   EXPECT_EQ(image["data"][1], 0xD8);
+}
+
+TEST(SimulatorProcessTest, AVictimReportAtTheStationMarksTheVictimFound) {
+  Subprocess sim(Args({kSaviour, "sim", "run", "--world", kWorlds + "/test_room.yaml",
+                       "--domain-base", "116", "--duration", "60", "-p", "camera_enabled:=false"}));
+  ASSERT_TRUE(sim.WaitForOutput("running", 20s)) << sim.err();
+  // test_room's victim1 lies at (8.5, 5); the report is 0.3 m off, within the 1 m radius.
+  auto pub =
+      RunProcess(Args({kSaviour, "topic", "pub", "/robot1/victims", "saviour_msgs/msg/VictimReport",
+                       "{victim_id: robot1/1, robot_id: robot1, position: {x: 8.3, y: 5.2}}",
+                       "--qos", "events", "--rate", "2", "--count", "3", "--domain", "116"}),
+                 30s);
+  ASSERT_EQ(pub.exit_code, 0) << pub.err;
+  std::this_thread::sleep_for(300ms);
+  auto echo = RunProcess(Args({kSaviour, "topic", "echo", "/sim/ground_truth", "--domain", "116",
+                               "--count", "1", "--json", "--timeout", "20"}),
+                         30s);
+  ASSERT_EQ(echo.exit_code, 0) << echo.err;
+  const auto truth = FirstJsonLine(echo.out);
+  ASSERT_EQ(truth["victims"].size(), 1u);
+  EXPECT_EQ(truth["victims"][0]["victim_id"], "victim1");
+  EXPECT_EQ(truth["victims"][0]["found"], true);
 }
 
 TEST(SimulatorProcessTest, MalformedWorldFileIsReportedWithFileAndLine) {

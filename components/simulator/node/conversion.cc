@@ -116,13 +116,14 @@ saviour_msgs::msg::GroundTruth ToGroundTruth(const Simulation& simulation, int64
     robot.collisions(truth.collisions);
     msg.robots().push_back(robot);
   }
-  for (const Victim& v : simulation.world().victims) {
+  for (size_t i = 0; i < simulation.world().victims.size(); ++i) {
+    const Victim& v = simulation.world().victims[i];
     saviour_msgs::msg::VictimTruth victim;
     victim.victim_id(v.id);
     victim.position().x(v.position.x());
     victim.position().y(v.position.y());
     victim.posture(static_cast<uint8_t>(v.posture));
-    victim.found(false);  // no victim reports are scored yet (see README)
+    victim.found(simulation.victim_found(static_cast<int>(i)));
     msg.victims().push_back(victim);
   }
   msg.explored_area_m2(simulation.explored_area_m2());

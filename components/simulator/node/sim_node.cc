@@ -74,6 +74,14 @@ Status SimNode::Init() {
         });
     if (!cmd_vel.ok()) return cmd_vel.status();
     io.cmd_vel = cmd_vel.value();
+    // Victims count as found when a report reaches the station (as in RoboCup scoring).
+    auto victims = domains_[0].node->CreateSubscription<saviour_msgs::msg::VictimReport>(
+        prefix + "/victims", "events",
+        [this](const saviour_msgs::msg::VictimReport& report, const dds::SampleInfo&) {
+          simulation_->ReportVictim({report.position().x(), report.position().y()});
+        });
+    if (!victims.ok()) return victims.status();
+    io.victims = victims.value();
   }
   return Status();
 }

@@ -57,6 +57,7 @@ class SimNode : public SimulationListener {
     std::shared_ptr<dds::Publisher<sensor_msgs::msg::Image>> image;
     std::shared_ptr<dds::Publisher<sensor_msgs::msg::CompressedImage>> compressed;
     std::shared_ptr<dds::Subscription<geometry_msgs::msg::Twist>> cmd_vel;
+    std::shared_ptr<dds::Subscription<saviour_msgs::msg::VictimReport>> victims;  // station's
     sensor_msgs::msg::LaserScan scan_message;  // reused between scans
   };
 

@@ -71,6 +71,7 @@ Simulation::Simulation(World world, const SimulationOptions& options,
   coverage_width_ = static_cast<int>(std::ceil((hi.x() - lo.x()) / options.coverage_cell_m)) + 1;
   coverage_height_ = static_cast<int>(std::ceil((hi.y() - lo.y()) / options.coverage_cell_m)) + 1;
   covered_.assign(static_cast<size_t>(coverage_width_) * coverage_height_, 0);
+  victim_found_.assign(world_.victims.size(), false);
 }
 
 Result<std::unique_ptr<Simulation>> Simulation::Create(World world,
@@ -123,6 +124,20 @@ Status Simulation::PlaceRobots() {
   }
   radio_node_ids_.push_back("station");
   return Status();
+}
+
+int Simulation::ReportVictim(const Vec2& position) {
+  int nearest = -1;
+  double nearest_m = world_.victim_scoring_radius_m;
+  for (size_t i = 0; i < world_.victims.size(); ++i) {
+    const double d = (world_.victims[i].position - position).norm();
+    if (d <= nearest_m) {
+      nearest = static_cast<int>(i);
+      nearest_m = d;
+    }
+  }
+  if (nearest >= 0) victim_found_[nearest] = true;
+  return nearest;
 }
 
 void Simulation::SetCommand(int robot, const VelocityCommand& command) {

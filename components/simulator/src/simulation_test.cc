@@ -153,6 +153,17 @@ TEST(SimulationTest, ExploredAreaGrowsAndIsBoundedByTheRoom) {
   EXPECT_LT(sim->explored_area_m2(), 10 * 8 + 10);
 }
 
+TEST(SimulationTest, VictimReportsWithinTheScoringRadiusFindTheNearestVictim) {
+  World world = Room();
+  world.victims = {{"a", {7, 2}, 0, Posture::kLying, 0}, {"b", {7, 3}, 0, Posture::kSitting, 0}};
+  auto sim = Simulation::Create(world, {}).value();
+  EXPECT_EQ(sim->ReportVictim({2, 2}), -1);  // nobody within 1 m
+  EXPECT_FALSE(sim->victim_found(0));
+  EXPECT_EQ(sim->ReportVictim({7.2, 2.7}), 1);  // both within 1 m; b is nearer
+  EXPECT_FALSE(sim->victim_found(0));
+  EXPECT_TRUE(sim->victim_found(1));
+}
+
 TEST(SimulationTest, BadOptionsAreRejected) {
   SimulationOptions options;
   options.laser.beams = 5000;

@@ -79,6 +79,12 @@ class Simulation {
   // Sets robot's velocity command; it holds for command_timeout_s of simulated time.
   void SetCommand(int robot, const VelocityCommand& command);
 
+  // Scores a victim report at `position` (world frame, which is the mission's map frame): the
+  // nearest victim within the world's scoring radius counts as found from now on. Returns its
+  // index in world().victims, or -1 if no victim is that close.
+  int ReportVictim(const Vec2& position);
+  bool victim_found(int victim) const { return victim_found_[victim]; }
+
   // Advances one step and reports what is due to `listener` (may be null).
   void Step(SimulationListener* listener);
 
@@ -136,6 +142,7 @@ class Simulation {
   int scan_every_, odometry_every_, battery_every_, radio_every_, truth_every_;
   int image_every_, compressed_every_;
   std::vector<float> signal_dbm_, delivery_ratio_;
+  std::vector<bool> victim_found_;
   // Explored-area grid over the world's bounds.
   Vec2 coverage_origin_{0, 0};
   int coverage_width_ = 0, coverage_height_ = 0;
