@@ -87,6 +87,13 @@ int main(int argc, char** argv) {
   }
 
   std::vector<std::string> extras = run->remaining();
+  for (const auto& e : extras) {
+    if (e == "--domain" || e == "--namespace" || e == "--name") {
+      std::cerr << "error: " << e << " does not apply to saviour-sim: it joins one domain per "
+                << "robot and the station's; use --domain-base\n";
+      return 2;
+    }
+  }
   std::vector<const char*> node_argv{argv[0]};
   for (const auto& e : extras) node_argv.push_back(e.c_str());
   saviour::dds::NodeOptions defaults;

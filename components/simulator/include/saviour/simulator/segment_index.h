@@ -43,8 +43,8 @@ class SegmentIndex {
   const std::vector<WorldSegment>& segments() const { return segments_; }
 
  private:
-  // Calls visit(cell_index) for every cell the segment a-b passes through, in order from a,
-  // until visit returns false.
+  // Calls visit(cell_index, t_exit) for every grid cell the segment a-b passes through, in
+  // order from a, until visit returns false; t_exit is where a + t (b - a) leaves the cell.
   template <class Visit>
   void Traverse(const Vec2& a, const Vec2& b, Visit visit) const;
   int CellX(double x) const;
