@@ -62,3 +62,8 @@ if(CLANG_FORMAT)
            COMMAND sh -c "git ls-files '*.cc' '*.h' | xargs ${CLANG_FORMAT} --dry-run -Werror"
            WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 endif()
+
+# The simulator as a process (saviour-sim through `saviour sim`), observed with the topic tools.
+saviour_test(simulator_process_test SRCS simulator/simulator_process_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 90)
+add_dependencies(simulator_process_test saviour-sim saviour)
