@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <cstdlib>
 
 #include "saviour/slam/segment_index.h"
@@ -357,6 +358,7 @@ void SegmentSlam::OptimizeAndReanchor(bool full) {
 
 ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, double time_s) {
   const auto t_start = Clock::now();
+  const std::clock_t cpu_start = std::clock();
   ScanResult result;
   auto t0 = Clock::now();
   ExtractionResult extraction = extractor_.Extract(scan);
@@ -478,6 +480,7 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
   }
   scans_.push_back(rec);
   result.timings.total_ms = MsSince(t_start);
+  result.timings.total_cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   timings_.push_back(result.timings);
   return result;
 }

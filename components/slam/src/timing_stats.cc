@@ -25,7 +25,8 @@ std::string FormatTimingTable(const std::vector<StageTimings>& t) {
                           {"refine", &StageTimings::refine_ms},
                           {"map", &StageTimings::map_ms},
                           {"loop", &StageTimings::loop_ms},
-                          {"total", &StageTimings::total_ms}};
+                          {"total", &StageTimings::total_ms},
+                          {"total_cpu", &StageTimings::total_cpu_ms}};
   std::string out = "stage        median_ms  p99_ms    max_ms\n";
   for (const Stage& s : stages) {
     std::vector<double> v;

@@ -102,6 +102,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
               {"map_min_observations", &o->map_min_observations},
               {"map_confirm_keyframes", &o->map_confirm_keyframes},
               {"refiner.iterations", &o->refiner.iterations},
+              {"graph.max_iterations", &o->graph.max_iterations},
               {"line.min_points", &o->line.min_points}};
   for (const auto& e : ints) {
     if (k == e.name) {

@@ -112,6 +112,7 @@ struct StageTimings {
   double map_ms = 0.0;
   double loop_ms = 0.0;
   double total_ms = 0.0;
+  double total_cpu_ms = 0.0;  // process CPU time of the call: unaffected by preemption
 };
 
 struct ScanResult {
