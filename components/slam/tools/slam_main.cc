@@ -183,6 +183,10 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
       "odometry_curvature_deg_per_m %.3f\n",
       slam.odometry_calibration().distance_scale(), slam.odometry_calibration().turn_scale(),
       RadToDeg(slam.odometry_calibration().curvature_rad_per_m()));
+  std::vector<double> totals;
+  for (const StageTimings& t : slam.timings()) totals.push_back(t.total_ms);
+  std::printf("time_per_scan_median_ms %.4f\ntime_per_scan_p99_ms %.4f\n", Quantile(totals, 0.5),
+              Quantile(totals, 0.99));
   if (timing) std::printf("%s", FormatTimingTable(slam.timings()).c_str());
   return 0;
 }
@@ -197,7 +201,7 @@ int main(int argc, char** argv) {
   bool timing = false, no_loop = false, online = false;
   run->add_option("--carmen", carmen, "input CARMEN log (FLASER lines)")->required();
   run->add_option("--out", out, "output TUM trajectory")->required();
-  run->add_flag("--timing", timing, "print median/p99 time per scan per stage");
+  run->add_flag("--timing", timing, "also print median/p99/max time per scan for every stage");
   run->add_flag("--no-loop-closure", no_loop, "disable the pose graph loop closure");
   run->add_flag("--online", online, "write the poses as estimated online (no later corrections)");
   std::vector<std::string> overrides;
