@@ -63,6 +63,7 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
       const Eigen::Vector3d j(n.x(), n.y(), n.dot(Eigen::Vector2d(-rp.y(), rp.x())));
       const double ar = std::abs(r);
       double w = ar <= o.huber_m ? 1.0 : o.huber_m / ar;
+      if (!has_dir) w *= o.off_segment_weight;
       // Far points are noisier (beam width, angular quantisation): down-weight them.
       if (o.range_weight_scale_m > 0.0) {
         const double q = sp.point.squaredNorm() / (o.range_weight_scale_m * o.range_weight_scale_m);

@@ -75,6 +75,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
       {"refiner.final_distance_m", &o->refiner.final_distance_m},
       {"refiner.initial_distance_m", &o->refiner.initial_distance_m},
       {"refiner.huber_m", &o->refiner.huber_m},
+      {"refiner.off_segment_weight", &o->refiner.off_segment_weight},
       {"refiner.range_weight_scale_m", &o->refiner.range_weight_scale_m},
       {"refiner.angle_tolerance_deg", &o->refiner.angle_tolerance_deg},
       {"refiner.degenerate_ratio", &o->refiner.degenerate_ratio},

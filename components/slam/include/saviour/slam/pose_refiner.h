@@ -25,6 +25,8 @@ struct PoseRefinerOptions {
   // treated as unobservable and not updated.
   double degenerate_ratio = 0.02;
   int min_matches = 12;
+  // Weight of beams that are on no scan segment (clutter, corners) relative to segment points.
+  double off_segment_weight = 1.0;
   // Points are weighted 1 / (1 + (range / scale)^2); <= 0 disables.
   double range_weight_scale_m = 0.0;
   // With a motion prior, the scan term is normalised to this overall standard deviation (per
