@@ -1,6 +1,7 @@
 #include "saviour/slam/pose_graph.h"
 
 #include <Eigen/Sparse>
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>
@@ -31,10 +32,15 @@ double PoseGraph::Optimize(int first_free) {
   first_free = std::max(0, first_free);
   if (total - first_free < 1 || total < 2) return chi2;
   const int n = total - first_free;  // variables: nodes first_free .. total-1
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  // Keyframe order is already a good elimination order for a chain with a few loops (fill is
+  // one column per loop span), and it skips the AMD analysis that dominated the solve time.
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+      solver;
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(edges_.size() * 21 + 3);
+  Eigen::SparseMatrix<double> h(3 * n, 3 * n);
   for (int iter = 0; iter < options_.max_iterations; ++iter) {
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(edges_.size() * 36 + 3);
+    trip.clear();
     Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * n);
     chi2 = 0.0;
     for (const PoseGraphEdge& e : edges_) {
@@ -66,14 +72,24 @@ double PoseGraph::Optimize(int first_free) {
       const Eigen::Matrix3d hii = ji.transpose() * om * ji, hij = ji.transpose() * om * jj,
                             hjj = jj.transpose() * om * jj;
       const Eigen::Vector3d bi = ji.transpose() * om * r, bj = jj.transpose() * om * r;
+      // Lower triangle only: the solver reads nothing else.
       const int oi = 3 * (e.from - first_free), oj = 3 * (e.to - first_free);
       for (int r0 = 0; r0 < 3; ++r0) {
-        for (int c0 = 0; c0 < 3; ++c0) {
+        for (int c0 = 0; c0 <= r0; ++c0) {
           if (free_i) trip.emplace_back(oi + r0, oi + c0, hii(r0, c0));
           if (free_j) trip.emplace_back(oj + r0, oj + c0, hjj(r0, c0));
-          if (free_i && free_j) {
-            trip.emplace_back(oi + r0, oj + c0, hij(r0, c0));
-            trip.emplace_back(oj + c0, oi + r0, hij(r0, c0));
+        }
+      }
+      if (free_i && free_j) {
+        for (int r0 = 0; r0 < 3; ++r0) {
+          for (int c0 = 0; c0 < 3; ++c0) {
+            // Block (i, j) is hij; its transpose sits at (j, i). Keep whichever is below the
+            // diagonal.
+            if (oj > oi) {
+              trip.emplace_back(oj + c0, oi + r0, hij(r0, c0));
+            } else {
+              trip.emplace_back(oi + r0, oj + c0, hij(r0, c0));
+            }
           }
         }
       }
@@ -84,7 +100,6 @@ double PoseGraph::Optimize(int first_free) {
     if (first_free == 0) {
       for (int k = 0; k < 3; ++k) trip.emplace_back(k, k, 1e9);
     }
-    Eigen::SparseMatrix<double> h(3 * n, 3 * n);
     h.setFromTriplets(trip.begin(), trip.end());
     // The sparsity pattern is the same every iteration: analyse once, factorise each time.
     if (iter == 0) solver.analyzePattern(h);
