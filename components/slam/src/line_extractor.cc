@@ -99,84 +99,97 @@ ExtractionResult LineExtractor::Extract(const LaserScan& scan) const {
     return result;
   }
 
-  // Emits the run [begin, end) as a segment if it qualifies.
-  auto emit = [&](size_t begin, size_t end) {
-    if (end - begin < static_cast<size_t>(o.min_points)) return;
-    Eigen::Vector2d c, d;
-    const double rms = FitLine(pts, begin, end, &c, &d);
-    Segment s;
-    s.start = c + d * (pts[begin] - c).dot(d);
-    s.end = c + d * (pts[end - 1] - c).dot(d);
-    s.rms_m = rms;
-    s.num_points = static_cast<int>(end - begin);
-    if (s.length() < o.min_length_m || rms > o.max_rms_m) return;
-    s.weight = s.length() / (rms + 0.01);
-    const int id = static_cast<int>(result.segments.size());
-    result.segments.push_back(s);
-    for (size_t i = begin; i < end; ++i) {
-      result.points.push_back(pts[i]);
-      result.point_segment.push_back(id);
-    }
-  };
-
-  RunningFit fit;
-  size_t run_begin = 0;
-  fit.Add(pts[0]);
-  for (size_t i = 1; i < pts.size(); ++i) {
-    const double gap = (pts[i] - pts[i - 1]).norm();
-    const int beam_step = beams[i] - beams[i - 1];
-    const double expected = ranges[i] * inc * beam_step;
-    bool accept;
-    if (fit.n >= 3) {
-      // On an established line the spacing grows as the beams graze it: allow for incidence.
-      const double tol = o.line_distance_m + o.line_distance_per_m * ranges[i];
-      const Eigen::Vector2d beam = pts[i] / ranges[i];
-      const double cos_inc = std::max(0.15, fit.CosIncidence(beam));
-      const double gap_full = std::max(o.min_gap_m, o.gap_factor * expected / cos_inc);
-      const double membership =
-          Falling(gap, gap_full, 2.0 * gap_full) * Falling(fit.Distance(pts[i]), tol, 2.0 * tol);
-      accept = membership >= o.accept_membership;
-    } else {
-      const double gap_full = std::max(o.min_gap_m, o.gap_factor * expected);
-      accept = std::abs(ranges[i] - ranges[i - 1]) <= o.max_range_jump_m + 2.0 * expected &&
-               Falling(gap, gap_full, 2.0 * gap_full) >= o.accept_membership;
-      if (accept && fit.n >= 2) {
-        const double tol = o.line_distance_m + o.line_distance_per_m * ranges[i];
-        accept = Falling(fit.Distance(pts[i]), tol, 2.0 * tol) >= o.accept_membership;
-      }
-    }
-    if (accept) {
-      fit.Add(pts[i]);
-      continue;
-    }
-    // The run broke. Points near a corner pass the test for a while before the deviation
-    // shows, so hand trailing points that do not fit the final line over to the new run.
-    size_t run_end = i;
-    if (run_end - run_begin > static_cast<size_t>(o.min_points)) {
+  // One segmentation pass with the given minimum run length.
+  auto segment_pass = [&](int min_points) {
+    result.segments.clear();
+    result.points.clear();
+    result.point_segment.clear();
+    // Emits the run [begin, end) as a segment if it qualifies.
+    auto emit = [&](size_t begin, size_t end) {
+      if (end - begin < static_cast<size_t>(min_points)) return;
       Eigen::Vector2d c, d;
-      FitLine(pts, run_begin, run_end, &c, &d);
-      const Eigen::Vector2d nrm(-d.y(), d.x());
-      while (run_end - run_begin > static_cast<size_t>(o.min_points)) {
-        const size_t last = run_end - 1;
-        const double tol = 0.5 * (o.line_distance_m + o.line_distance_per_m * ranges[last]);
-        if (std::abs((pts[last] - c).dot(nrm)) <= tol) break;
-        --run_end;
+      const double rms = FitLine(pts, begin, end, &c, &d);
+      Segment s;
+      s.start = c + d * (pts[begin] - c).dot(d);
+      s.end = c + d * (pts[end - 1] - c).dot(d);
+      s.rms_m = rms;
+      s.num_points = static_cast<int>(end - begin);
+      if (s.length() < o.min_length_m || rms > o.max_rms_m) return;
+      s.weight = s.length() / (rms + 0.01);
+      const int id = static_cast<int>(result.segments.size());
+      result.segments.push_back(s);
+      for (size_t i = begin; i < end; ++i) {
+        result.points.push_back(pts[i]);
+        result.point_segment.push_back(id);
       }
-    }
-    emit(run_begin, run_end);
-    fit.Clear();
-    // Restart from the handed-over points only if they are contiguous with point i.
-    run_begin = i;
-    for (size_t k = run_end; k < i; ++k) {
-      if ((pts[k + 1] - pts[k]).norm() <= std::max(o.min_gap_m, o.gap_factor * ranges[k] * inc)) {
-        if (run_begin == i) run_begin = k;
+    };
+
+    RunningFit fit;
+    size_t run_begin = 0;
+    fit.Add(pts[0]);
+    for (size_t i = 1; i < pts.size(); ++i) {
+      const double gap = (pts[i] - pts[i - 1]).norm();
+      const int beam_step = beams[i] - beams[i - 1];
+      const double expected = ranges[i] * inc * beam_step;
+      bool accept;
+      if (fit.n >= 3) {
+        // On an established line the spacing grows as the beams graze it: allow for incidence.
+        const double tol = o.line_distance_m + o.line_distance_per_m * ranges[i];
+        const Eigen::Vector2d beam = pts[i] / ranges[i];
+        const double cos_inc = std::max(0.15, fit.CosIncidence(beam));
+        const double gap_full = std::max(o.min_gap_m, o.gap_factor * expected / cos_inc);
+        const double membership =
+            Falling(gap, gap_full, 2.0 * gap_full) * Falling(fit.Distance(pts[i]), tol, 2.0 * tol);
+        accept = membership >= o.accept_membership;
       } else {
-        run_begin = i;
+        const double gap_full = std::max(o.min_gap_m, o.gap_factor * expected);
+        accept = std::abs(ranges[i] - ranges[i - 1]) <= o.max_range_jump_m + 2.0 * expected &&
+                 Falling(gap, gap_full, 2.0 * gap_full) >= o.accept_membership;
+        if (accept && fit.n >= 2) {
+          const double tol = o.line_distance_m + o.line_distance_per_m * ranges[i];
+          accept = Falling(fit.Distance(pts[i]), tol, 2.0 * tol) >= o.accept_membership;
+        }
       }
+      if (accept) {
+        fit.Add(pts[i]);
+        continue;
+      }
+      // The run broke. Points near a corner pass the test for a while before the deviation
+      // shows, so hand trailing points that do not fit the final line over to the new run.
+      size_t run_end = i;
+      if (run_end - run_begin > static_cast<size_t>(min_points)) {
+        Eigen::Vector2d c, d;
+        FitLine(pts, run_begin, run_end, &c, &d);
+        const Eigen::Vector2d nrm(-d.y(), d.x());
+        while (run_end - run_begin > static_cast<size_t>(min_points)) {
+          const size_t last = run_end - 1;
+          const double tol = 0.5 * (o.line_distance_m + o.line_distance_per_m * ranges[last]);
+          if (std::abs((pts[last] - c).dot(nrm)) <= tol) break;
+          --run_end;
+        }
+      }
+      emit(run_begin, run_end);
+      fit.Clear();
+      // Restart from the handed-over points only if they are contiguous with point i.
+      run_begin = i;
+      for (size_t k = run_end; k < i; ++k) {
+        if ((pts[k + 1] - pts[k]).norm() <= std::max(o.min_gap_m, o.gap_factor * ranges[k] * inc)) {
+          if (run_begin == i) run_begin = k;
+        } else {
+          run_begin = i;
+        }
+      }
+      for (size_t k = run_begin; k <= i; ++k) fit.Add(pts[k]);
     }
-    for (size_t k = run_begin; k <= i; ++k) fit.Add(pts[k]);
+    emit(run_begin, pts.size());
+  };
+  segment_pass(o.min_points);
+  // Cluttered scenes (few points on lines): short runs carry most of the structure there, so
+  // accept them rather than matching on a handful of segments.
+  if (o.clutter_min_points > 0 && o.clutter_min_points < o.min_points &&
+      static_cast<double>(result.points.size()) < o.clutter_fraction * pts.size()) {
+    segment_pass(o.clutter_min_points);
   }
-  emit(run_begin, pts.size());
 
   if (static_cast<int>(result.segments.size()) < o.min_segments) {
     result.error = "too few segments (" + std::to_string(result.segments.size()) + ")";

@@ -104,6 +104,30 @@ TEST(LineExtractorTest, RejectsDegenerateScans) {
   EXPECT_NE(r.error.find("too few segments"), std::string::npos);
 }
 
+// Short wall pieces (4 beams each, gaps between): only the clutter pass finds them.
+TEST(LineExtractorTest, ClutteredScanIsSegmentedWithShorterRuns) {
+  LaserScan scan;
+  for (int i = 0; i < 181; ++i) {
+    const int group = i / 7;
+    if (i % 7 >= 4) {
+      scan.ranges_m.push_back(50.0f);  // no return between the pieces
+      continue;
+    }
+    const double a = scan.angle_min_rad + i * scan.angle_increment_rad;
+    const double phi = scan.angle_min_rad + (group * 7 + 1.5) * scan.angle_increment_rad;
+    const double d = group % 2 == 0 ? 6.0 : 8.0;  // alternate so pieces never join
+    scan.ranges_m.push_back(static_cast<float>(d / std::cos(a - phi)));
+  }
+  LineExtractorOptions o = CreateLineExtractorOptions();
+  o.clutter_min_points = 0;
+  EXPECT_FALSE(LineExtractor(o).Extract(scan).ok);
+  o.clutter_min_points = 4;
+  const ExtractionResult r = LineExtractor(o).Extract(scan);
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_GE(r.segments.size(), 20u);
+  for (const Segment& s : r.segments) EXPECT_EQ(s.num_points, 4);
+}
+
 TEST(LineExtractorTest, FitLineIsTotalLeastSquares) {
   std::vector<Eigen::Vector2d> pts;
   for (int i = 0; i < 20; ++i) pts.emplace_back(i * 0.1, 1.0 + i * 0.1 + (i % 2 ? 0.01 : -0.01));

@@ -1,7 +1,7 @@
 #include "saviour/slam/pose_graph.h"
 
-#include <Eigen/Sparse>
 #include <Eigen/OrderingMethods>
+#include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
 #include <cmath>

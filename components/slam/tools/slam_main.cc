@@ -68,6 +68,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
       {"line.max_rms_m", &o->line.max_rms_m},
       {"line.gap_factor", &o->line.gap_factor},
       {"line.max_range_m", &o->line.max_range_m},
+      {"line.clutter_fraction", &o->line.clutter_fraction},
       {"rotation.search_window_deg", &o->rotation.search_window_deg},
       {"rotation.prior_sigma_deg", &o->rotation.prior_sigma_deg},
       {"rotation.proximity_scale_m", &o->rotation.proximity_scale_m},
@@ -104,7 +105,8 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
               {"map_confirm_keyframes", &o->map_confirm_keyframes},
               {"refiner.iterations", &o->refiner.iterations},
               {"graph.max_iterations", &o->graph.max_iterations},
-              {"line.min_points", &o->line.min_points}};
+              {"line.min_points", &o->line.min_points},
+              {"line.clutter_min_points", &o->line.clutter_min_points}};
   for (const auto& e : ints) {
     if (k == e.name) {
       *e.field = static_cast<int>(v);

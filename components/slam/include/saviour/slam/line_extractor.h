@@ -31,8 +31,12 @@ struct LineExtractorOptions {
   int min_points = 5;          // segments need at least this many points
   double min_length_m = 0.25;  // and at least this length
   double max_rms_m = 0.05;     // and a fit no worse than this
-  int min_valid_points = 10;   // scans with fewer valid beams are rejected
-  int min_segments = 1;        // scans yielding fewer segments are rejected
+  // Cluttered scans: if fewer than clutter_fraction of the valid points end up on segments,
+  // the scan is segmented again with clutter_min_points (<= 0 disables).
+  double clutter_fraction = 0.7;
+  int clutter_min_points = 4;
+  int min_valid_points = 10;  // scans with fewer valid beams are rejected
+  int min_segments = 1;       // scans yielding fewer segments are rejected
 };
 
 // Returns options with the defaults above (the single place a parameter file would be read).
