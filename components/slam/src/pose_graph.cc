@@ -32,10 +32,17 @@ double PoseGraph::Optimize(int first_free) {
   first_free = std::max(0, first_free);
   if (total - first_free < 1 || total < 2) return chi2;
   const int n = total - first_free;  // variables: nodes first_free .. total-1
-  // Keyframe order is already a good elimination order for a chain with a few loops (fill is
-  // one column per loop span), and it skips the AMD analysis that dominated the solve time.
+  // Keyframe order is a good elimination order for a chain with a few loops (fill is one
+  // column per loop span) and skips the AMD analysis, which dominates small solves; with many
+  // loops in the window that fill grows large, so AMD is used there.
+  int loops_in_window = 0;
+  for (const PoseGraphEdge& e : edges_) {
+    if (e.loop && std::max(e.from, e.to) >= first_free) ++loops_in_window;
+  }
+  const bool natural = loops_in_window <= options_.natural_ordering_max_loops;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
-      solver;
+      natural_solver;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> amd_solver;
   std::vector<Eigen::Triplet<double>> trip;
   trip.reserve(edges_.size() * 21 + 3);
   Eigen::SparseMatrix<double> h(3 * n, 3 * n);
@@ -102,11 +109,19 @@ double PoseGraph::Optimize(int first_free) {
     }
     h.setFromTriplets(trip.begin(), trip.end());
     // The sparsity pattern is the same every iteration: analyse once, factorise each time.
-    if (iter == 0) solver.analyzePattern(h);
-    solver.factorize(h);
-    if (solver.info() != Eigen::Success) break;
-    const Eigen::VectorXd dx = solver.solve(-b);
-    if (solver.info() != Eigen::Success) break;
+    Eigen::VectorXd dx;
+    if (natural) {
+      if (iter == 0) natural_solver.analyzePattern(h);
+      natural_solver.factorize(h);
+      if (natural_solver.info() != Eigen::Success) break;
+      dx = natural_solver.solve(-b);
+    } else {
+      if (iter == 0) amd_solver.analyzePattern(h);
+      amd_solver.factorize(h);
+      if (amd_solver.info() != Eigen::Success) break;
+      dx = amd_solver.solve(-b);
+    }
+    if (!dx.allFinite()) break;
     for (int i = 0; i < n; ++i) {
       Pose2& p = nodes_[first_free + i];
       p.x += dx[3 * i];

@@ -13,8 +13,9 @@ namespace saviour::slam {
 
 struct PoseGraphOptions {
   int max_iterations = 2;
-  double convergence_step = 1e-3;  // stop when the largest update is below this
-  double huber_sigma = 3.0;        // robust kernel on the whitened residual norm (<= 0: off)
+  double convergence_step = 1e-3;       // stop when the largest update is below this
+  double huber_sigma = 3.0;             // robust kernel on the whitened residual norm (<= 0: off)
+  int natural_ordering_max_loops = 15;  // more loop edges in the window: AMD ordering
 };
 
 PoseGraphOptions CreatePoseGraphOptions();
