@@ -1,5 +1,6 @@
 #include "saviour/slam/pose_graph.h"
 
+#include <Eigen/OrderingMethods>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 #include <algorithm>
@@ -31,10 +32,22 @@ double PoseGraph::Optimize(int first_free) {
   first_free = std::max(0, first_free);
   if (total - first_free < 1 || total < 2) return chi2;
   const int n = total - first_free;  // variables: nodes first_free .. total-1
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver;
+  // Keyframe order is a good elimination order for a chain with a few loops (fill is one
+  // column per loop span) and skips the AMD analysis, which dominates small solves; with many
+  // loops in the window that fill grows large, so AMD is used there.
+  int loops_in_window = 0;
+  for (const PoseGraphEdge& e : edges_) {
+    if (e.loop && std::max(e.from, e.to) >= first_free) ++loops_in_window;
+  }
+  const bool natural = loops_in_window <= options_.natural_ordering_max_loops;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>>
+      natural_solver;
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower> amd_solver;
+  std::vector<Eigen::Triplet<double>> trip;
+  trip.reserve(edges_.size() * 21 + 3);
+  Eigen::SparseMatrix<double> h(3 * n, 3 * n);
   for (int iter = 0; iter < options_.max_iterations; ++iter) {
-    std::vector<Eigen::Triplet<double>> trip;
-    trip.reserve(edges_.size() * 36 + 3);
+    trip.clear();
     Eigen::VectorXd b = Eigen::VectorXd::Zero(3 * n);
     chi2 = 0.0;
     for (const PoseGraphEdge& e : edges_) {
@@ -66,14 +79,24 @@ double PoseGraph::Optimize(int first_free) {
       const Eigen::Matrix3d hii = ji.transpose() * om * ji, hij = ji.transpose() * om * jj,
                             hjj = jj.transpose() * om * jj;
       const Eigen::Vector3d bi = ji.transpose() * om * r, bj = jj.transpose() * om * r;
+      // Lower triangle only: the solver reads nothing else.
       const int oi = 3 * (e.from - first_free), oj = 3 * (e.to - first_free);
       for (int r0 = 0; r0 < 3; ++r0) {
-        for (int c0 = 0; c0 < 3; ++c0) {
+        for (int c0 = 0; c0 <= r0; ++c0) {
           if (free_i) trip.emplace_back(oi + r0, oi + c0, hii(r0, c0));
           if (free_j) trip.emplace_back(oj + r0, oj + c0, hjj(r0, c0));
-          if (free_i && free_j) {
-            trip.emplace_back(oi + r0, oj + c0, hij(r0, c0));
-            trip.emplace_back(oj + c0, oi + r0, hij(r0, c0));
+        }
+      }
+      if (free_i && free_j) {
+        for (int r0 = 0; r0 < 3; ++r0) {
+          for (int c0 = 0; c0 < 3; ++c0) {
+            // Block (i, j) is hij; its transpose sits at (j, i). Keep whichever is below the
+            // diagonal.
+            if (oj > oi) {
+              trip.emplace_back(oj + c0, oi + r0, hij(r0, c0));
+            } else {
+              trip.emplace_back(oi + r0, oj + c0, hij(r0, c0));
+            }
           }
         }
       }
@@ -84,14 +107,21 @@ double PoseGraph::Optimize(int first_free) {
     if (first_free == 0) {
       for (int k = 0; k < 3; ++k) trip.emplace_back(k, k, 1e9);
     }
-    Eigen::SparseMatrix<double> h(3 * n, 3 * n);
     h.setFromTriplets(trip.begin(), trip.end());
     // The sparsity pattern is the same every iteration: analyse once, factorise each time.
-    if (iter == 0) solver.analyzePattern(h);
-    solver.factorize(h);
-    if (solver.info() != Eigen::Success) break;
-    const Eigen::VectorXd dx = solver.solve(-b);
-    if (solver.info() != Eigen::Success) break;
+    Eigen::VectorXd dx;
+    if (natural) {
+      if (iter == 0) natural_solver.analyzePattern(h);
+      natural_solver.factorize(h);
+      if (natural_solver.info() != Eigen::Success) break;
+      dx = natural_solver.solve(-b);
+    } else {
+      if (iter == 0) amd_solver.analyzePattern(h);
+      amd_solver.factorize(h);
+      if (amd_solver.info() != Eigen::Success) break;
+      dx = amd_solver.solve(-b);
+    }
+    if (!dx.allFinite()) break;
     for (int i = 0; i < n; ++i) {
       Pose2& p = nodes_[first_free + i];
       p.x += dx[3 * i];

@@ -68,6 +68,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
       {"line.max_rms_m", &o->line.max_rms_m},
       {"line.gap_factor", &o->line.gap_factor},
       {"line.max_range_m", &o->line.max_range_m},
+      {"line.clutter_fraction", &o->line.clutter_fraction},
       {"rotation.search_window_deg", &o->rotation.search_window_deg},
       {"rotation.prior_sigma_deg", &o->rotation.prior_sigma_deg},
       {"rotation.proximity_scale_m", &o->rotation.proximity_scale_m},
@@ -75,6 +76,7 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
       {"refiner.final_distance_m", &o->refiner.final_distance_m},
       {"refiner.initial_distance_m", &o->refiner.initial_distance_m},
       {"refiner.huber_m", &o->refiner.huber_m},
+      {"refiner.off_segment_weight", &o->refiner.off_segment_weight},
       {"refiner.range_weight_scale_m", &o->refiner.range_weight_scale_m},
       {"refiner.angle_tolerance_deg", &o->refiner.angle_tolerance_deg},
       {"refiner.degenerate_ratio", &o->refiner.degenerate_ratio},
@@ -102,7 +104,9 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
               {"map_min_observations", &o->map_min_observations},
               {"map_confirm_keyframes", &o->map_confirm_keyframes},
               {"refiner.iterations", &o->refiner.iterations},
-              {"line.min_points", &o->line.min_points}};
+              {"graph.max_iterations", &o->graph.max_iterations},
+              {"line.min_points", &o->line.min_points},
+              {"line.clutter_min_points", &o->line.clutter_min_points}};
   for (const auto& e : ints) {
     if (k == e.name) {
       *e.field = static_cast<int>(v);
@@ -182,6 +186,10 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
       "odometry_curvature_deg_per_m %.3f\n",
       slam.odometry_calibration().distance_scale(), slam.odometry_calibration().turn_scale(),
       RadToDeg(slam.odometry_calibration().curvature_rad_per_m()));
+  std::vector<double> totals;
+  for (const StageTimings& t : slam.timings()) totals.push_back(t.total_ms);
+  std::printf("time_per_scan_median_ms %.4f\ntime_per_scan_p99_ms %.4f\n", Quantile(totals, 0.5),
+              Quantile(totals, 0.99));
   if (timing) std::printf("%s", FormatTimingTable(slam.timings()).c_str());
   return 0;
 }
@@ -196,7 +204,7 @@ int main(int argc, char** argv) {
   bool timing = false, no_loop = false, online = false;
   run->add_option("--carmen", carmen, "input CARMEN log (FLASER lines)")->required();
   run->add_option("--out", out, "output TUM trajectory")->required();
-  run->add_flag("--timing", timing, "print median/p99 time per scan per stage");
+  run->add_flag("--timing", timing, "also print median/p99/max time per scan for every stage");
   run->add_flag("--no-loop-closure", no_loop, "disable the pose graph loop closure");
   run->add_flag("--online", online, "write the poses as estimated online (no later corrections)");
   std::vector<std::string> overrides;
