@@ -107,7 +107,8 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
       // Fuse with the motion prior: the normalised scan term plus the prior term, full solve.
       // A scan that matches only in part says less: its weight falls with the matched fraction.
       const double fraction = static_cast<double>(matches) / std::max<size_t>(1, points.size());
-      const double trust = o.full_trust_fraction > 0.0 ? std::min(1.0, fraction / o.full_trust_fraction) : 1.0;
+      const double trust =
+          o.full_trust_fraction > 0.0 ? std::min(1.0, fraction / o.full_trust_fraction) : 1.0;
       const double k = trust / (o.match_sigma_m * o.match_sigma_m * matches);
       const Eigen::Vector3d e(pose.x - prior.x, pose.y - prior.y,
                               NormalizeAngle(pose.theta - prior.theta));

@@ -5,8 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <cstdlib>
+#include <ctime>
 
 #include "saviour/slam/segment_index.h"
 
@@ -480,7 +480,8 @@ ScanResult SegmentSlam::AddScan(const LaserScan& scan, const Pose2& odometry, do
   }
   scans_.push_back(rec);
   result.timings.total_ms = MsSince(t_start);
-  result.timings.total_cpu_ms = 1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
+  result.timings.total_cpu_ms =
+      1000.0 * static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   timings_.push_back(result.timings);
   return result;
 }
