@@ -125,7 +125,12 @@ void RunBench(benchmark::State& state, const std::string& echo_impl, Case c, int
     } else {
       const auto t0 = Clock::now();
       msg.header().frame_id("burst");
-      for (int i = 0; i < burst - 1; ++i) endpoint->Write(msg);
+      bool written = true;
+      for (int i = 0; i < burst - 1 && written; ++i) written = endpoint->Write(msg);
+      if (!written) {
+        state.SkipWithError("writer stalled (history full for 10 s)");
+        return;
+      }
       msg.header().frame_id("last");
       msg.header().stamp().sec(++seq);
       endpoint->Write(msg);
@@ -168,6 +173,9 @@ void Register(Case c) {
   for (bool throughput : {false, true}) {
     // name, near side, far side (the echo): plain Fast DDS, the layer on Fast DDS (callbacks on
     // the executor or the receive thread), the layer on Cyclone, and the two vendors mixed.
+    // layer-inline is left out of throughput: a reliable Publish from a receive-thread callback
+    // can deadlock once the history is full (the thread that would process the ACKs is the one
+    // blocked), which is what a first run of this benchmark did.
     const struct Variant {
       const char* name;
       const char* near_impl;
@@ -178,6 +186,7 @@ void Register(Case c) {
                      {"cyclone", "cyclone", "cyclone"},
                      {"fastdds-cyclone", "layer", "cyclone"}};
     for (const Variant& v : kVariants) {
+      if (throughput && std::string(v.name) == "layer-inline") continue;
       const std::string name =
           std::string(throughput ? "Throughput/" : "Latency/") + CaseName(c) + "/" + v.name;
       const std::string near_impl = v.near_impl, echo_impl = v.echo_impl;

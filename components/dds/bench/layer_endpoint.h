@@ -52,9 +52,12 @@ class LayerEndpoint {
     spinner_.join();
   }
 
-  void Write(const Msg& msg) {
-    while (!publisher_->Publish(msg).ok()) {
+  // Retries while the reliable history is full; gives up after ~10 s (a stalled peer).
+  bool Write(const Msg& msg) {
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      if (publisher_->Publish(msg).ok()) return true;
     }
+    return false;
   }
   int Matched() {
     return std::min(publisher_->MatchedSubscriptions(), subscription_->MatchedPublications());

@@ -64,10 +64,12 @@ class PlainEndpoint : public fdds::DataReaderListener {
     fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
   }
 
-  // Blocks while the writer's history is full (reliable keep-all).
-  void Write(Msg& msg) {
-    while (writer_->write(&msg) != true) {
+  // Retries while the writer's history is full (reliable keep-all); gives up after ~10 s.
+  bool Write(Msg& msg) {
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      if (writer_->write(&msg)) return true;
     }
+    return false;
   }
 
   int Matched() {

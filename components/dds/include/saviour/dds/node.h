@@ -100,7 +100,9 @@ struct SubscriptionOptions {
   // Runs the callback on the DDS thread that received the sample instead of the executor's,
   // saving one thread hand-off per sample (see docs/PERFORMANCE.md). The callback then runs
   // concurrently with the executor's callbacks and must do its own locking; callbacks of one
-  // subscription never overlap. For latency-critical relays only.
+  // subscription never overlap. It must not block: a reliable Publish from it can deadlock
+  // once that writer's history is full, because the blocked thread is the one that would
+  // process the acknowledgements. For latency-critical relays only.
   bool run_on_receive_thread = false;
 };
 
