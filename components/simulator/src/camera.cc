@@ -230,7 +230,8 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
     const int v1 = std::min(h - 1, static_cast<int>(std::floor(bottom)));
     if (u0 > u1 || v0 > v1) continue;
     const Vec2 facing(std::cos(victim.yaw_rad), std::sin(victim.yaw_rad));
-    const bool front = facing.dot(-rel) >= 0;
+    // Upright victims face along their yaw; lying ones lie face up, seen from the side.
+    const bool front = figure.lying || facing.dot(-rel) >= 0;
     // A lying victim's head points along its yaw: to the image's left or right.
     const bool head_left = facing.dot(left) > 0;
     const RgbaTexture* texture =
