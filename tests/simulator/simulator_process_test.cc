@@ -142,6 +142,19 @@ TEST(SimulatorProcessTest, AVictimReportAtTheStationMarksTheVictimFound) {
   EXPECT_EQ(truth["victims"][0]["found"], true);
 }
 
+TEST(SimulatorProcessTest, RenderWritesOneCameraViewToAFile) {
+  const std::string out = ::testing::TempDir() + "/office_robot1.png";
+  auto render = RunProcess(Args({kSaviour, "sim", "render", "--world", kWorlds + "/office.yaml",
+                                 "--robot", "robot1", "--out", out}),
+                           20s);
+  ASSERT_EQ(render.exit_code, 0) << render.err;
+  EXPECT_NE(render.out.find("(320x240)"), std::string::npos) << render.out;
+  std::ifstream file(out, std::ios::binary);
+  std::string header(8, '\0');
+  file.read(header.data(), 8);
+  EXPECT_EQ(header, "\x89PNG\r\n\x1a\n");
+}
+
 TEST(SimulatorProcessTest, MalformedWorldFileIsReportedWithFileAndLine) {
   const std::string path = ::testing::TempDir() + "/bad_world.yaml";
   std::ofstream(path) << "name: bad\nwalls:\n  - {from: [0, 0], to: [4]}\n";

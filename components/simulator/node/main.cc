@@ -2,11 +2,13 @@
 //
 //   saviour-sim run --world launch_configs/worlds/office.yaml --robots 2 --domain-base 10
 //   saviour-sim check launch_configs/worlds/collapsed_building.yaml
+//   saviour-sim render --world launch_configs/worlds/office.yaml --robot robot1 --out view.png
 //
 // `run` takes the standard node arguments too (--dds, --qos-file, --params-file, -p name:=value,
 // --log-level); simulator parameters are listed in components/simulator/README.md.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -29,6 +31,16 @@ void PrintSummary(const World& world) {
       world.name.c_str(), world.source.c_str(), hi.x() - lo.x(), hi.y() - lo.y(),
       world.segments.size(), world.doors.size(), world.victims.size(), world.robot_starts.size(),
       world.station_position.x(), world.station_position.y(), world.radio.path_loss_exponent);
+}
+
+// The victim textures: from `directory`, or by default the world's ../textures.
+saviour::Result<std::vector<saviour::simulator::RgbaTexture>> Textures(
+    const std::string& world_path, std::string directory) {
+  if (directory.empty()) {
+    directory =
+        (std::filesystem::path(world_path).parent_path() / ".." / "textures").lexically_normal();
+  }
+  return saviour::simulator::LoadVictimTextures(directory);
 }
 
 }  // namespace
@@ -74,7 +86,56 @@ int main(int argc, char** argv) {
   CLI::App* check = app.add_subcommand("check", "Load a world file, report errors or a summary");
   check->add_option("world", check_path, "World file")->required();
 
+  std::string render_world, render_robot, render_out, render_textures;
+  std::vector<double> render_pose;
+  CLI::App* render = app.add_subcommand("render", "Write one camera view to an image file");
+  render->add_option("--world", render_world, "World file")->required();
+  auto* pose_option =
+      render->add_option("--pose", render_pose, "Robot pose: x y yaw (m, m, rad)")->expected(3);
+  render->add_option("--robot", render_robot, "Use this robot's start pose")->excludes(pose_option);
+  render->add_option("--out", render_out, "Image file to write (.png, .jpg)")->required();
+  render->add_option("--textures", render_textures, "Folder of victim_*.png appearances")
+      ->check(CLI::ExistingDirectory);
+
   CLI11_PARSE(app, argc, argv);
+
+  if (*render) {
+    auto world = saviour::simulator::LoadWorldFile(render_world);
+    if (!world.ok()) {
+      std::cerr << "error: " << world.status().message() << "\n";
+      return 1;
+    }
+    saviour::simulator::Pose2 pose;
+    if (render_pose.size() == 3) {
+      pose = {render_pose[0], render_pose[1], render_pose[2]};
+    } else {
+      const auto& starts = world.value().robot_starts;
+      const std::string id = render_robot.empty() ? "robot1" : render_robot;
+      auto it =
+          std::find_if(starts.begin(), starts.end(), [&](const auto& s) { return s.id == id; });
+      if (it == starts.end()) {
+        std::cerr << "error: world has no start pose for '" << id << "'; give --pose\n";
+        return 1;
+      }
+      pose = it->pose;
+    }
+    auto textures = Textures(render_world, render_textures);
+    if (!textures.ok()) {
+      std::cerr << "error: " << textures.status().message() << " (see --textures)\n";
+      return 1;
+    }
+    const saviour::simulator::SegmentIndex index(world.value().segments);
+    saviour::simulator::RgbImage image;
+    saviour::simulator::Camera(saviour::simulator::CameraOptions{}, std::move(textures).value())
+        .Render(world.value(), index, pose, &image);
+    if (auto s = saviour::simulator::SaveImage(image, render_out); !s.ok()) {
+      std::cerr << "error: " << s.message() << "\n";
+      return 1;
+    }
+    std::printf("wrote %s (%dx%d) from (%.2f, %.2f, %.2f)\n", render_out.c_str(), image.width,
+                image.height, pose.x_m, pose.y_m, pose.yaw_rad);
+    return 0;
+  }
 
   if (*check) {
     auto world = saviour::simulator::LoadWorldFile(check_path);
@@ -122,11 +183,7 @@ int main(int argc, char** argv) {
   }
   std::vector<saviour::simulator::RgbaTexture> textures;
   if (options.value().camera_enabled) {
-    if (textures_dir.empty()) {
-      textures_dir =
-          (std::filesystem::path(world_path).parent_path() / ".." / "textures").lexically_normal();
-    }
-    auto loaded = saviour::simulator::LoadVictimTextures(textures_dir);
+    auto loaded = Textures(world_path, textures_dir);
     if (!loaded.ok()) {
       std::cerr << "error: " << loaded.status().message() << " (see --textures)\n";
       return 1;

@@ -57,4 +57,16 @@ Result<std::vector<RgbaTexture>> LoadVictimTextures(const std::string& directory
   return textures;
 }
 
+Status SaveImage(const RgbImage& image, const std::string& path) {
+  const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  try {
+    if (!cv::imwrite(path, bgr)) return Status::Error(path + ": cannot write image");
+  } catch (const cv::Exception& e) {
+    return Status::Error(path + ": " + e.what());
+  }
+  return Status();
+}
+
 }  // namespace saviour::simulator
