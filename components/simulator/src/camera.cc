@@ -144,7 +144,7 @@ Camera::Camera(const CameraOptions& options, std::vector<RgbaTexture> victim_tex
     : options_(options), textures_(std::move(victim_textures)) {}
 
 void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& robot_pose,
-                    RgbImage* image) const {
+                    RgbImage* image, const std::vector<Circle>& other_robots) const {
   const int w = options_.width, h = options_.height;
   image->width = w;
   image->height = h;
@@ -212,6 +212,35 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
         put(u, v, SurfaceColour(segment.kind, hit.segment, s, height) * shade);
       }
       if (top_h >= world.wall_height_m) break;
+    }
+  }
+
+  // Other robots: billboards of their footprint's width, a red body under a black laser.
+  for (const Circle& robot : other_robots) {
+    const Vec2 rel = robot.center - eye;
+    const double z = rel.dot(heading) - robot.radius_m;  // the near side of the body
+    if (z < 0.1 || z > options_.max_range_m) continue;
+    const double u_center = cx - fx * rel.dot(left) / z, half_w = fx * robot.radius_m / z;
+    const int u0 = std::max(0, static_cast<int>(std::ceil(u_center - half_w)));
+    const int u1 = std::min(w - 1, static_cast<int>(std::floor(u_center + half_w)));
+    const double body_top_h = 0.32, laser_top_h = 0.5;
+    const int v0 = std::max(0, static_cast<int>(std::ceil(cy - fy * (laser_top_h - cam_h) / z)));
+    const int v1 = std::min(h - 1, static_cast<int>(std::floor(cy + fy * cam_h / z)));
+    const float shade = light(rel.norm());
+    for (int v = v0; v <= v1; ++v) {
+      const double height = cam_h + (cy - v) * z / fy;
+      for (int u = u0; u <= u1; ++u) {
+        const double s = (u - (u_center - half_w)) / (2 * half_w);
+        if (height > body_top_h && std::abs(s - 0.5) > 0.15) continue;  // the laser is narrow
+        float& d = depth[static_cast<size_t>(v) * w + u];
+        if (z >= d) continue;
+        d = static_cast<float>(z);
+        const bool wheel = height < 0.12 && (s < 0.25 || s > 0.75);
+        const Rgb colour = height > body_top_h ? Rgb{30, 30, 34}
+                           : wheel             ? Rgb{24, 24, 24}
+                                               : Rgb{172, 32, 26};
+        put(u, v, colour * shade);
+      }
     }
   }
 

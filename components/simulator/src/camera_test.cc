@@ -89,6 +89,20 @@ TEST(CameraTest, VictimSeenFromBehindHasNoFace) {
   EXPECT_GT(f[0], b[0] + 40);
 }
 
+TEST(CameraTest, OtherRobotsAreDrawnLowAndRed) {
+  const World world;
+  const SegmentIndex index(world.segments);
+  const Camera camera(CameraOptions{}, {});
+  RgbImage with_robot, without;
+  camera.Render(world, index, {0, 0, 0}, &with_robot, {Circle{{2.5, 0}, 0.3}});
+  camera.Render(world, index, {0, 0, 0}, &without);
+  // Near side 2 m from the lens: the body (0.1-0.32 m high) covers rows 119.5 + 277.1 *
+  // (0.8 - h) / 2, i.e. 185-216; nothing is drawn above the laser (0.5 m, row 161).
+  const uint8_t* body = Pixel(with_robot, 160, 200);
+  EXPECT_GT(body[0], 2 * body[1]);
+  EXPECT_TRUE(SamePixel(with_robot, without, 160, 150));
+}
+
 TEST(CameraTest, OptionsAreValidated) {
   CameraOptions options;
   EXPECT_TRUE(Validate(options).ok());

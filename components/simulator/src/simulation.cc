@@ -186,7 +186,7 @@ void Simulation::Step(SimulationListener* listener) {
     const bool raw = steps_ % image_every_ == 0, compressed = steps_ % compressed_every_ == 0;
     // Frames are rendered only for a listener: they are pure output, no state depends on them.
     if (listener && options_.camera_enabled && (raw || compressed)) {
-      camera_.Render(world_, index_, robot.drive.pose, &image_);
+      camera_.Render(world_, index_, robot.drive.pose, &image_, OtherRobots(k));
       listener->OnImage(k, time_ns_, image_, raw, compressed);
     }
   }

@@ -1,9 +1,9 @@
 // Camera: renders a robot's colour camera view of the 2D world (ray casting per image column,
 // as a 2.5D renderer): walls, closed doors, obstacles and debris as textured vertical surfaces
-// of their own heights, a tiled floor and a ceiling, and victims as upright figures (a photo of
-// a person on a body; lying victims turned on their side, back views without a face), all
-// with distance falloff and surface-angle lighting and a depth buffer, so victims are hidden
-// by what stands in front of them. Immutable after construction; Render() is thread-safe.
+// of their own heights, a tiled floor and a ceiling, other robots, and victims as upright figures
+// (a photo of a person on a body; lying victims turned on their side, back views without a face),
+// all with distance falloff and surface-angle lighting and a depth buffer, so victims are hidden by
+// what stands in front of them. Immutable after construction; Render() is thread-safe.
 #ifndef SAVIOUR_SIMULATOR_CAMERA_H_
 #define SAVIOUR_SIMULATOR_CAMERA_H_
 
@@ -51,9 +51,10 @@ class Camera {
   // Victim appearance k uses textures[k % size]; with none, figures get a plain drawn head.
   Camera(const CameraOptions& options, std::vector<RgbaTexture> victim_textures);
 
-  // Renders the view of a robot at `robot_pose` into `image` (resized to width x height).
+  // Renders the view of a robot at `robot_pose` into `image` (resized to width x height);
+  // `other_robots` are drawn as red Pioneer-like bodies 0.5 m high.
   void Render(const World& world, const SegmentIndex& index, const Pose2& robot_pose,
-              RgbImage* image) const;
+              RgbImage* image, const std::vector<Circle>& other_robots = {}) const;
 
   const CameraOptions& options() const { return options_; }
 
