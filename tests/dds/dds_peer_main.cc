@@ -35,7 +35,8 @@ sensor_msgs::msg::Image MakeImage(int index) {
   image.encoding("rgb8");
   image.step(320 * 3);
   image.data().resize(320 * 240 * 3);
-  for (size_t i = 0; i < image.data().size(); ++i) image.data()[i] = static_cast<uint8_t>(i + index);
+  for (size_t i = 0; i < image.data().size(); ++i)
+    image.data()[i] = static_cast<uint8_t>(i + index);
   image.header().frame_id("frame" + std::to_string(index));
   return image;
 }
@@ -62,6 +63,9 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate_hz, "Samples per second (0: as fast as possible)");
   app.add_option("--expect", expect);
   app.add_option("--linger", linger_s, "pub: seconds to stay up after publishing");
+  int wait_subscribers = -1;
+  app.add_option("--wait-subscribers", wait_subscribers,
+                 "pub: subscribers to wait for (default 1, or 0 with --linger)");
   app.add_option("--timeout", timeout_s);
   app.add_option("--settle", settle_s, "sub: seconds to keep listening after --expect");
   app.allow_extras();
@@ -117,7 +121,7 @@ int main(int argc, char** argv) {
       matched = [&] { return image_pub->MatchedSubscriptions(); };
       publish = [&](int i) { return image_pub->Publish(MakeImage(i)); };
     }
-    const int wanted_subscribers = linger_s > 0 ? 0 : 1;
+    const int wanted_subscribers = wait_subscribers >= 0 ? wait_subscribers : linger_s > 0 ? 0 : 1;
     node.executor().SpinUntil([&] { return matched() >= wanted_subscribers; }, 5s);
     const int total = count * static_cast<int>(kind == "status" ? robot_ids.size() : 1);
     for (int i = 0; i < total; ++i) {
@@ -125,7 +129,8 @@ int main(int argc, char** argv) {
         std::cerr << "error: " << s.message() << "\n";
         return 1;
       }
-      if (rate_hz > 0) node.executor().SpinOnce(std::chrono::microseconds(static_cast<int64_t>(1e6 / rate_hz)));
+      if (rate_hz > 0)
+        node.executor().SpinOnce(std::chrono::microseconds(static_cast<int64_t>(1e6 / rate_hz)));
     }
     std::cout << "published " << total << std::endl;
     node.executor().SpinUntil([] { return false; },
@@ -145,7 +150,8 @@ int main(int argc, char** argv) {
     auto s = node.CreateSubscription<saviour_msgs::msg::RobotStatus>(
         topic, qos, [&](const saviour_msgs::msg::RobotStatus& m, const SampleInfo&) {
           auto& seen = per_robot[m.robot_id()];
-          if (!seen.empty() && static_cast<int>(m.last_command_id()) <= seen.back()) in_order = false;
+          if (!seen.empty() && static_cast<int>(m.last_command_id()) <= seen.back())
+            in_order = false;
           seen.push_back(static_cast<int>(m.last_command_id()));
           last_battery[m.robot_id()] = m.battery_fraction();
           ++received;
@@ -168,8 +174,13 @@ int main(int argc, char** argv) {
     subscription = s.value();
   }
   std::cout << "subscribed" << std::endl;
-  node.executor().SpinUntil([&] { return received >= expect; },
-                            std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)));
+  int max_alive_writers = 0;  // sampled while waiting: liveliness rises, then may fall
+  node.executor().SpinUntil(
+      [&] {
+        max_alive_writers = std::max(max_alive_writers, subscription->counters().alive_writers);
+        return received >= expect;
+      },
+      std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)));
   node.executor().SpinUntil([] { return false; },
                             std::chrono::milliseconds(static_cast<int>(settle_s * 1000)));
   summary["received"] = received;
@@ -177,6 +188,9 @@ int main(int argc, char** argv) {
   summary["matched"] = subscription->MatchedPublications();
   summary["incompatible_qos"] = subscription->counters().incompatible_qos;
   summary["policy"] = subscription->counters().last_incompatible_policy;
+  summary["deadline_missed"] = subscription->counters().deadline_missed;
+  summary["alive_writers"] = subscription->counters().alive_writers;
+  summary["max_alive_writers"] = max_alive_writers;
   nlohmann::ordered_json robots_json = nlohmann::ordered_json::object();
   for (const auto& [id, seen] : per_robot) {
     robots_json[id] = {{"count", seen.size()}, {"last_battery", last_battery[id]}};
@@ -184,7 +198,8 @@ int main(int argc, char** argv) {
   summary["robots"] = robots_json;
   if (kind == "image") {
     bool all_ok = !checksums.empty();
-    for (size_t i = 0; i < checksums.size(); ++i) all_ok &= checksums[i] == Checksum(MakeImage(static_cast<int>(i)).data());
+    for (size_t i = 0; i < checksums.size(); ++i)
+      all_ok &= checksums[i] == Checksum(MakeImage(static_cast<int>(i)).data());
     summary["images_intact"] = all_ok;
   }
   std::cout << summary.dump() << std::endl;

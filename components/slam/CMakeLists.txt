@@ -1,0 +1,51 @@
+# Segment-based 2D SLAM (pure library, no DDS) and its command-line tool.
+saviour_library(saviour_slam
+  SRCS
+    src/carmen_reader.cc
+    src/line_extractor.cc
+    src/odometry_calibrator.cc
+    src/pose_graph.cc
+    src/pose_refiner.cc
+    src/rotation_estimator.cc
+    src/segment_index.cc
+    src/segment_map.cc
+    src/segment_slam.cc
+    src/timing_stats.cc
+    src/trajectory_metrics.cc
+    src/translation_estimator.cc
+    src/types.cc
+  PUBLIC_DEPS Eigen3::Eigen)
+
+saviour_executable(saviour-slam
+  SRCS tools/slam_main.cc
+  DEPS saviour_slam CLI11::CLI11)
+
+saviour_test(slam_test
+  SRCS
+    src/carmen_reader_test.cc
+    src/line_extractor_test.cc
+    src/odometry_calibrator_test.cc
+    src/pose_graph_test.cc
+    src/pose_refiner_test.cc
+    src/rotation_estimator_test.cc
+    src/segment_map_test.cc
+    src/segment_slam_test.cc
+    src/translation_estimator_test.cc
+  DEPS saviour_slam)
+if(TARGET slam_test)
+  target_compile_definitions(slam_test PRIVATE
+    SAVIOUR_SLAM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/slam")
+endif()
+
+saviour_benchmark(segment_slam_benchmark
+  SRCS benchmark/segment_slam_benchmark.cc
+  DEPS saviour_slam)
+
+# The tool end to end on the committed ACES slice (writes a TUM file, prints the summary).
+if(SAVIOUR_BUILD_TESTS)
+  add_test(NAME saviour_slam_tool_runs_on_aces_slice
+    COMMAND saviour-slam run --carmen ${PROJECT_SOURCE_DIR}/tests/data/slam/aces_first150.clf
+            --out ${CMAKE_CURRENT_BINARY_DIR}/aces_first150.tum --timing)
+  set_tests_properties(saviour_slam_tool_runs_on_aces_slice PROPERTIES
+    PASS_REGULAR_EXPRESSION "scans 150" TIMEOUT 60)
+endif()
