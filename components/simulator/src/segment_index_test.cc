@@ -46,8 +46,9 @@ TEST(SegmentIndexTest, AgreesWithBruteForceOnRandomWorlds) {
     const Vec2 direction(std::cos(a), std::sin(a));
     double expected = 20;
     for (const auto& s : segments) {
-      if (auto t = RaySegmentDistance(origin, direction, s.segment); t && *t < expected)
+      if (auto t = RaySegmentDistance(origin, direction, s.segment); t && *t < expected) {
         expected = *t;
+      }
     }
     ASSERT_NEAR(index.CastRay(origin, direction, 20), expected, 1e-9) << "ray " << i;
   }

@@ -180,8 +180,9 @@ void Simulation::Step(SimulationListener* listener) {
       MarkExplored(robot);
       if (listener) listener->OnScan(k, time_ns_, robot.ranges_m);
     }
-    if (listener && steps_ % odometry_every_ == 0)
+    if (listener && steps_ % odometry_every_ == 0) {
       listener->OnOdometry(k, time_ns_, robot.odometry);
+    }
     if (listener && steps_ % battery_every_ == 0) listener->OnBattery(k, time_ns_, robot.battery);
     const bool raw = steps_ % image_every_ == 0, compressed = steps_ % compressed_every_ == 0;
     // Frames are rendered only for a listener: they are pure output, no state depends on them.
