@@ -26,7 +26,9 @@ class Wanderer : public SimulationListener {
     front_m_[robot] = *std::min_element(ranges.begin() + n / 3, ranges.begin() + 2 * n / 3);
   }
   VelocityCommand Command(int robot, int64_t time_ns) const {
-    if (front_m_[robot] < 1.0f) return {0.0, 1.0};
+    if (front_m_[robot] < 1.0f) {
+      return {0.0, 1.0};
+    }
     return {0.6, 0.3 * std::sin(time_ns * 1e-9 * 0.5 + robot)};
   }
 
@@ -67,7 +69,9 @@ void BM_Simulate(benchmark::State& state) {
     // One iteration is one simulated second.
     for (int i = 0; i < steps_per_second; ++i) {
       if (i % 10 == 0) {
-        for (int k = 0; k < s.robot_count(); ++k) s.SetCommand(k, wanderer.Command(k, s.time_ns()));
+        for (int k = 0; k < s.robot_count(); ++k) {
+          s.SetCommand(k, wanderer.Command(k, s.time_ns()));
+        }
       }
       s.Step(&wanderer);
     }
@@ -78,7 +82,9 @@ void BM_Simulate(benchmark::State& state) {
   state.counters["cpu_per_robot_percent"] = benchmark::Counter(
       sim_s * s.robot_count() / 100.0, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   uint32_t collisions = 0;
-  for (int k = 0; k < s.robot_count(); ++k) collisions += s.truth(k).collisions;
+  for (int k = 0; k < s.robot_count(); ++k) {
+    collisions += s.truth(k).collisions;
+  }
   state.counters["collisions"] = collisions;
 }
 
@@ -106,7 +112,9 @@ void BM_CameraFrame(benchmark::State& state) {
   const bool jpeg = state.range(0) != 0;
   for (auto _ : state) {
     camera.Render(world.value(), index, pose, &image);
-    if (jpeg) benchmark::DoNotOptimize(ToCompressedImage(image, 0, "robot1", 80));
+    if (jpeg) {
+      benchmark::DoNotOptimize(ToCompressedImage(image, 0, "robot1", 80));
+    }
     benchmark::DoNotOptimize(image.rgb.data());
   }
 }

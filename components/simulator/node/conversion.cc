@@ -159,7 +159,9 @@ sensor_msgs::msg::CompressedImage ToCompressedImage(const RgbImage& image, int64
 
 VelocityCommand FromTwist(const geometry_msgs::msg::Twist& twist) {
   const double v = twist.linear().x(), w = twist.angular().z();
-  if (!std::isfinite(v) || !std::isfinite(w)) return {};
+  if (!std::isfinite(v) || !std::isfinite(w)) {
+    return {};
+  }
   return {v, w};
 }
 

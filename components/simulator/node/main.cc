@@ -156,7 +156,9 @@ int main(int argc, char** argv) {
     }
   }
   std::vector<const char*> node_argv{argv[0]};
-  for (const auto& e : extras) node_argv.push_back(e.c_str());
+  for (const auto& e : extras) {
+    node_argv.push_back(e.c_str());
+  }
   saviour::dds::NodeOptions defaults;
   defaults.name = "simulator";
   auto node_options = saviour::dds::ParseNodeArguments(static_cast<int>(node_argv.size()),
@@ -172,9 +174,15 @@ int main(int argc, char** argv) {
     std::cerr << "error: " << options.status().message() << "\n";
     return 2;
   }
-  if (run->count("--robots")) options.value().robots = robots;
-  if (run->count("--seed")) options.value().seed = seed;
-  if (beams) options.value().laser.beams = beams;
+  if (run->count("--robots")) {
+    options.value().robots = robots;
+  }
+  if (run->count("--seed")) {
+    options.value().seed = seed;
+  }
+  if (beams) {
+    options.value().laser.beams = beams;
+  }
 
   auto world = saviour::simulator::LoadWorldFile(world_path);
   if (!world.ok()) {

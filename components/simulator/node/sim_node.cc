@@ -10,7 +10,9 @@ namespace saviour::simulator {
 Result<std::unique_ptr<SimNode>> SimNode::Create(std::unique_ptr<Simulation> simulation,
                                                  const SimNodeOptions& options) {
   std::unique_ptr<SimNode> node(new SimNode(std::move(simulation), options));
-  if (Status s = node->Init(); !s.ok()) return s;
+  if (Status s = node->Init(); !s.ok()) {
+    return s;
+  }
   return node;
 }
 
@@ -23,22 +25,30 @@ Status SimNode::Init() {
     options.domain_id = options_.domain_base + d;
     options.use_sim_time = false;  // this node makes the clock
     auto node = dds::Node::Create(options);
-    if (!node.ok()) return node.status();
+    if (!node.ok()) {
+      return node.status();
+    }
     Domain domain;
     domain.node = std::move(node).value();
     auto clock = domain.node->CreatePublisher<rosgraph_msgs::msg::Clock>("/clock", "clock");
-    if (!clock.ok()) return clock.status();
+    if (!clock.ok()) {
+      return clock.status();
+    }
     domain.clock = clock.value();
     auto matrix = domain.node->CreatePublisher<saviour_msgs::msg::SignalMatrix>(
         "/sim/signal_matrix", "state");
-    if (!matrix.ok()) return matrix.status();
+    if (!matrix.ok()) {
+      return matrix.status();
+    }
     domain.signal_matrix = matrix.value();
     executor_.Add(*domain.node);
     domains_.push_back(std::move(domain));
   }
   auto truth = domains_[0].node->CreatePublisher<saviour_msgs::msg::GroundTruth>(
       "/sim/ground_truth", "state");
-  if (!truth.ok()) return truth.status();
+  if (!truth.ok()) {
+    return truth.status();
+  }
   ground_truth_ = truth.value();
 
   robots_.resize(robots);
@@ -47,23 +57,33 @@ Status SimNode::Init() {
     const std::string prefix = "/" + simulation_->robot_id(k);
     RobotIo& io = robots_[k];
     auto scan = node.CreatePublisher<sensor_msgs::msg::LaserScan>(prefix + "/scan", "sensor_data");
-    if (!scan.ok()) return scan.status();
+    if (!scan.ok()) {
+      return scan.status();
+    }
     io.scan = scan.value();
     auto odom = node.CreatePublisher<nav_msgs::msg::Odometry>(prefix + "/odom", "sensor_data");
-    if (!odom.ok()) return odom.status();
+    if (!odom.ok()) {
+      return odom.status();
+    }
     io.odom = odom.value();
     auto battery =
         node.CreatePublisher<sensor_msgs::msg::BatteryState>(prefix + "/battery", "sensor_data");
-    if (!battery.ok()) return battery.status();
+    if (!battery.ok()) {
+      return battery.status();
+    }
     io.battery = battery.value();
     if (simulation_->options().camera_enabled) {
       auto image =
           node.CreatePublisher<sensor_msgs::msg::Image>(prefix + "/camera/image", "sensor_data");
-      if (!image.ok()) return image.status();
+      if (!image.ok()) {
+        return image.status();
+      }
       io.image = image.value();
       auto compressed = node.CreatePublisher<sensor_msgs::msg::CompressedImage>(
           prefix + "/camera/image/compressed", "sensor_data");
-      if (!compressed.ok()) return compressed.status();
+      if (!compressed.ok()) {
+        return compressed.status();
+      }
       io.compressed = compressed.value();
     }
     // Runs on the executor, i.e. between steps on the thread that steps the simulation.
@@ -72,7 +92,9 @@ Status SimNode::Init() {
         [this, k](const geometry_msgs::msg::Twist& twist, const dds::SampleInfo&) {
           simulation_->SetCommand(k, FromTwist(twist));
         });
-    if (!cmd_vel.ok()) return cmd_vel.status();
+    if (!cmd_vel.ok()) {
+      return cmd_vel.status();
+    }
     io.cmd_vel = cmd_vel.value();
     // Victims count as found when a report reaches the station (as in RoboCup scoring).
     auto victims = domains_[0].node->CreateSubscription<saviour_msgs::msg::VictimReport>(
@@ -80,7 +102,9 @@ Status SimNode::Init() {
         [this](const saviour_msgs::msg::VictimReport& report, const dds::SampleInfo&) {
           simulation_->ReportVictim({report.position().x(), report.position().y()});
         });
-    if (!victims.ok()) return victims.status();
+    if (!victims.ok()) {
+      return victims.status();
+    }
     io.victims = victims.value();
   }
   return Status();
@@ -88,7 +112,9 @@ Status SimNode::Init() {
 
 void SimNode::Report(const Status& status, const char* what) const {
   // A failed publish is logged and the simulation goes on; the next sample will try again.
-  if (!status.ok()) domains_[0].node->logger().Warn("{}: {}", what, status.message());
+  if (!status.ok()) {
+    domains_[0].node->logger().Warn("{}: {}", what, status.message());
+  }
 }
 
 double SimNode::Run() {
@@ -114,7 +140,9 @@ double SimNode::Run() {
 void SimNode::OnClock(int64_t time_ns) {
   rosgraph_msgs::msg::Clock clock;
   clock.clock(ToTime(time_ns));
-  for (Domain& domain : domains_) Report(domain.clock->Publish(clock), "/clock");
+  for (Domain& domain : domains_) {
+    Report(domain.clock->Publish(clock), "/clock");
+  }
 }
 
 void SimNode::OnScan(int robot, int64_t stamp_ns, const std::vector<float>& ranges_m) {
@@ -139,7 +167,9 @@ void SimNode::OnImage(int robot, int64_t stamp_ns, const RgbImage& image, bool r
                       bool compressed) {
   RobotIo& io = robots_[robot];
   const std::string& id = simulation_->robot_id(robot);
-  if (raw) Report(io.image->Publish(ToImage(image, stamp_ns, id)), "camera/image");
+  if (raw) {
+    Report(io.image->Publish(ToImage(image, stamp_ns, id)), "camera/image");
+  }
   if (compressed) {
     Report(io.compressed->Publish(ToCompressedImage(image, stamp_ns, id, options_.jpeg_quality)),
            "camera/image/compressed");
@@ -150,7 +180,9 @@ void SimNode::OnRadio(int64_t stamp_ns, const std::vector<float>& signal_dbm,
                       const std::vector<float>& delivery_ratio) {
   const auto matrix = ToSignalMatrix(simulation_->radio_node_ids(), signal_dbm, delivery_ratio,
                                      simulation_->radio().parameters().cutoff_dbm, stamp_ns);
-  for (Domain& domain : domains_) Report(domain.signal_matrix->Publish(matrix), "signal_matrix");
+  for (Domain& domain : domains_) {
+    Report(domain.signal_matrix->Publish(matrix), "signal_matrix");
+  }
 }
 
 void SimNode::OnGroundTruth(int64_t stamp_ns) {

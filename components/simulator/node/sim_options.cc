@@ -12,7 +12,9 @@ Result<SimulationOptions> SimulationOptionsFromParameters(const dds::Parameters&
   auto number = [&](const char* name, double* field) {
     fields[name] = [&parameters, field](const std::string& n) {
       auto v = parameters.Get<double>(n, *field);
-      if (!v.ok()) return v.status();
+      if (!v.ok()) {
+        return v.status();
+      }
       *field = v.value();
       return Status();
     };
@@ -21,7 +23,9 @@ Result<SimulationOptions> SimulationOptionsFromParameters(const dds::Parameters&
     fields[name] = [&parameters, field](const std::string& n) {
       using T = std::remove_pointer_t<decltype(field)>;
       auto v = parameters.Get<T>(n, *field);
-      if (!v.ok()) return v.status();
+      if (!v.ok()) {
+        return v.status();
+      }
       *field = v.value();
       return Status();
     };
@@ -29,7 +33,9 @@ Result<SimulationOptions> SimulationOptionsFromParameters(const dds::Parameters&
   auto flag = [&](const char* name, bool* field) {
     fields[name] = [&parameters, field](const std::string& n) {
       auto v = parameters.Get<bool>(n, *field);
-      if (!v.ok()) return v.status();
+      if (!v.ok()) {
+        return v.status();
+      }
       *field = v.value();
       return Status();
     };
@@ -83,10 +89,16 @@ Result<SimulationOptions> SimulationOptionsFromParameters(const dds::Parameters&
 
   for (const auto& [name, value] : parameters.values()) {
     auto it = fields.find(name);
-    if (it == fields.end()) return Status::Error("unknown simulator parameter '" + name + "'");
-    if (Status s = it->second(name); !s.ok()) return s;
+    if (it == fields.end()) {
+      return Status::Error("unknown simulator parameter '" + name + "'");
+    }
+    if (Status s = it->second(name); !s.ok()) {
+      return s;
+    }
   }
-  if (Status s = Validate(o); !s.ok()) return s;
+  if (Status s = Validate(o); !s.ok()) {
+    return s;
+  }
   return o;
 }
 

@@ -9,7 +9,9 @@ namespace saviour::simulator {
 
 Result<RgbaTexture> LoadTexture(const std::string& path) {
   const cv::Mat image = cv::imread(path, cv::IMREAD_UNCHANGED);
-  if (image.empty()) return Status::Error(path + ": cannot read image");
+  if (image.empty()) {
+    return Status::Error(path + ": cannot read image");
+  }
   cv::Mat rgba;
   switch (image.channels()) {
     case 4:
@@ -24,7 +26,9 @@ Result<RgbaTexture> LoadTexture(const std::string& path) {
     default:
       return Status::Error(path + ": unsupported channel count");
   }
-  if (rgba.depth() != CV_8U) return Status::Error(path + ": expected 8 bits per channel");
+  if (rgba.depth() != CV_8U) {
+    return Status::Error(path + ": expected 8 bits per channel");
+  }
   RgbaTexture texture;
   texture.width = rgba.cols;
   texture.height = rgba.rows;
@@ -45,13 +49,19 @@ Result<std::vector<RgbaTexture>> LoadVictimTextures(const std::string& directory
       paths.push_back(entry.path().string());
     }
   }
-  if (error) return Status::Error(directory + ": " + error.message());
-  if (paths.empty()) return Status::Error(directory + ": no victim_*.png textures");
+  if (error) {
+    return Status::Error(directory + ": " + error.message());
+  }
+  if (paths.empty()) {
+    return Status::Error(directory + ": no victim_*.png textures");
+  }
   std::sort(paths.begin(), paths.end());
   std::vector<RgbaTexture> textures;
   for (const auto& path : paths) {
     auto texture = LoadTexture(path);
-    if (!texture.ok()) return texture.status();
+    if (!texture.ok()) {
+      return texture.status();
+    }
     textures.push_back(std::move(texture).value());
   }
   return textures;
@@ -62,7 +72,9 @@ Status SaveImage(const RgbImage& image, const std::string& path) {
   cv::Mat bgr;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   try {
-    if (!cv::imwrite(path, bgr)) return Status::Error(path + ": cannot write image");
+    if (!cv::imwrite(path, bgr)) {
+      return Status::Error(path + ": cannot write image");
+    }
   } catch (const cv::Exception& e) {
     return Status::Error(path + ": " + e.what());
   }

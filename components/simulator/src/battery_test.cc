@@ -31,7 +31,9 @@ TEST(BatteryTest, EmptiesAndStaysAtZero) {
   BatteryOptions options;
   options.capacity_ah = 0.01;
   Battery battery(options);
-  for (int i = 0; i < 100; ++i) battery.Drain(10.0, 0.7, 0);
+  for (int i = 0; i < 100; ++i) {
+    battery.Drain(10.0, 0.7, 0);
+  }
   EXPECT_TRUE(battery.empty());
   EXPECT_EQ(battery.charge_ah(), 0.0);
   EXPECT_EQ(battery.current_a(), 0.0);

@@ -67,8 +67,12 @@ class Builder {
     const double w = o_.width_m, h = o_.height_m, half = o_.corridor_width_m / 2;
     // Corridor centre lines; blocks of rooms fill the space between them.
     std::vector<double> xs, ys;
-    for (double x = o_.corridor_spacing_m / 2; x < w; x += o_.corridor_spacing_m) xs.push_back(x);
-    for (double y = o_.corridor_spacing_m / 2; y < h; y += o_.corridor_spacing_m) ys.push_back(y);
+    for (double x = o_.corridor_spacing_m / 2; x < w; x += o_.corridor_spacing_m) {
+      xs.push_back(x);
+    }
+    for (double y = o_.corridor_spacing_m / 2; y < h; y += o_.corridor_spacing_m) {
+      ys.push_back(y);
+    }
     // Outer walls.
     Wall({0, 0}, {w, 0});
     Wall({w, 0}, {w, h});
@@ -88,12 +92,22 @@ class Builder {
     for (size_t i = 0; i + 1 < bx.size(); i += 2) {
       for (size_t j = 0; j + 1 < by.size(); j += 2) {
         const Rect block{bx[i], by[j], bx[i + 1], by[j + 1]};
-        if (block.width() < 2 * o_.min_room_m || block.height() < 2 * o_.min_room_m) continue;
+        if (block.width() < 2 * o_.min_room_m || block.height() < 2 * o_.min_room_m) {
+          continue;
+        }
         // Block walls facing corridors, each with a door; the building's outer wall has none.
-        if (block.y0 > 0) WallWithDoor({block.x0, block.y0}, {block.x1, block.y0});
-        if (block.y1 < h) WallWithDoor({block.x0, block.y1}, {block.x1, block.y1});
-        if (block.x0 > 0) WallWithDoor({block.x0, block.y0}, {block.x0, block.y1});
-        if (block.x1 < w) WallWithDoor({block.x1, block.y0}, {block.x1, block.y1});
+        if (block.y0 > 0) {
+          WallWithDoor({block.x0, block.y0}, {block.x1, block.y0});
+        }
+        if (block.y1 < h) {
+          WallWithDoor({block.x0, block.y1}, {block.x1, block.y1});
+        }
+        if (block.x0 > 0) {
+          WallWithDoor({block.x0, block.y0}, {block.x0, block.y1});
+        }
+        if (block.x1 < w) {
+          WallWithDoor({block.x1, block.y0}, {block.x1, block.y1});
+        }
         Split(block);
       }
     }
@@ -111,7 +125,9 @@ class Builder {
   }
 
   void PlaceVictims() {
-    if (rooms_.empty()) return;
+    if (rooms_.empty()) {
+      return;
+    }
     const SegmentIndex index(world_->segments, 2.0);
     std::uniform_int_distribution<size_t> room_of(0, rooms_.size() - 1);
     std::uniform_real_distribution<double> unit(0, 1);
@@ -120,7 +136,9 @@ class Builder {
     for (int attempt = 0; placed < o_.victims && attempt < o_.victims * 50; ++attempt) {
       const Rect& r = rooms_[room_of(rng_)];
       const Vec2 p(r.x0 + unit(rng_) * r.width(), r.y0 + unit(rng_) * r.height());
-      if (index.Clearance(p, 1.0) < 0.8) continue;
+      if (index.Clearance(p, 1.0) < 0.8) {
+        continue;
+      }
       Victim v;
       v.id = "victim" + std::to_string(++placed);
       v.position = p;

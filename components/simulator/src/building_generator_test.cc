@@ -8,7 +8,9 @@ namespace saviour::simulator {
 namespace {
 
 bool SameGeometry(const World& a, const World& b) {
-  if (a.segments.size() != b.segments.size() || a.victims.size() != b.victims.size()) return false;
+  if (a.segments.size() != b.segments.size() || a.victims.size() != b.victims.size()) {
+    return false;
+  }
   for (size_t i = 0; i < a.segments.size(); ++i) {
     if (a.segments[i].segment.a != b.segments[i].segment.a ||
         a.segments[i].segment.b != b.segments[i].segment.b) {
@@ -16,7 +18,9 @@ bool SameGeometry(const World& a, const World& b) {
     }
   }
   for (size_t i = 0; i < a.victims.size(); ++i) {
-    if (a.victims[i].position != b.victims[i].position) return false;
+    if (a.victims[i].position != b.victims[i].position) {
+      return false;
+    }
   }
   return true;
 }

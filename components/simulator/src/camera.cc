@@ -48,16 +48,22 @@ double SurfaceHeight(SurfaceKind kind, double wall_height_m) {
 Rgb SurfaceColour(SurfaceKind kind, uint32_t segment, double s_m, double h_m) {
   switch (kind) {
     case SurfaceKind::kWall: {
-      if (h_m < 0.1) return {70, 62, 55};  // skirting board
+      if (h_m < 0.1) {
+        return {70, 62, 55};  // skirting board
+      }
       // Each wall a slightly different paint, plaster grain, a rail at 1 m.
       const float tint = Hash(static_cast<int>(segment), 0, 7) * 0.12f;
       const float grain = 0.9f + 0.1f * Noise(s_m * 6, h_m * 6, segment);
       Rgb paint{(184 - 40 * tint) * grain, (192 + 20 * tint) * grain, (186 + 30 * tint) * grain};
-      if (std::abs(h_m - 1.0) < 0.03) paint = paint * 0.7f;
+      if (std::abs(h_m - 1.0) < 0.03) {
+        paint = paint * 0.7f;
+      }
       return paint;
     }
     case SurfaceKind::kDoor: {
-      if (h_m > 2.0) return {184, 192, 186};  // wall above the door
+      if (h_m > 2.0) {
+        return {184, 192, 186};  // wall above the door
+      }
       const float grain = 0.8f + 0.2f * Noise(s_m * 40, h_m * 3, segment);
       return Rgb{118, 74, 40} * grain;
     }
@@ -77,7 +83,9 @@ Rgb FloorColour(double x_m, double y_m) {
   // 0.5 m tiles in two greys with grout, a little noise.
   const double u = x_m * 2, v = y_m * 2;
   const double fu = u - std::floor(u), fv = v - std::floor(v);
-  if (fu < 0.04 || fv < 0.04) return {82, 84, 88};
+  if (fu < 0.04 || fv < 0.04) {
+    return {82, 84, 88};
+  }
   const bool dark = (static_cast<int>(std::floor(u)) + static_cast<int>(std::floor(v))) & 1;
   const float grain = 0.92f + 0.08f * Noise(x_m * 9, y_m * 9, 3);
   return (dark ? Rgb{112, 118, 124} : Rgb{138, 142, 146}) * grain;
@@ -173,7 +181,9 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
     const bool floor = v > cy;
     const double rise = floor ? cam_h : ceiling_h - cam_h;
     const double z = rise * fy / std::abs(v - cy);
-    if (z > options_.max_range_m) continue;  // black in the distance
+    if (z > options_.max_range_m) {
+      continue;  // black in the distance
+    }
     for (int u = 0; u < w; ++u) {
       const Vec2 p = eye + z * (heading + left * ((cx - u) / fx));
       const double distance = z * std::sqrt(1 + std::pow((cx - u) / fx, 2));
@@ -193,7 +203,9 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
     for (const auto& hit : hits) {
       const WorldSegment& segment = index.segments()[hit.segment];
       const double z = hit.distance_m / ray_norm;
-      if (z > options_.max_range_m) break;
+      if (z > options_.max_range_m) {
+        break;
+      }
       const double top_h = SurfaceHeight(segment.kind, world.wall_height_m);
       const Vec2 edge = segment.segment.b - segment.segment.a;
       const double edge_norm = edge.norm();
@@ -206,12 +218,16 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
       const int v1 = std::min(h - 1, static_cast<int>(std::floor(cy + fy * cam_h / z)));
       for (int v = v0; v <= v1; ++v) {
         float& d = depth[static_cast<size_t>(v) * w + u];
-        if (z >= d) continue;
+        if (z >= d) {
+          continue;
+        }
         d = static_cast<float>(z);
         const double height = cam_h + (cy - v) * z / fy;
         put(u, v, SurfaceColour(segment.kind, hit.segment, s, height) * shade);
       }
-      if (top_h >= world.wall_height_m) break;
+      if (top_h >= world.wall_height_m) {
+        break;
+      }
     }
   }
 
@@ -219,7 +235,9 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
   for (const Circle& robot : other_robots) {
     const Vec2 rel = robot.center - eye;
     const double z = rel.dot(heading) - robot.radius_m;  // the near side of the body
-    if (z < 0.1 || z > options_.max_range_m) continue;
+    if (z < 0.1 || z > options_.max_range_m) {
+      continue;
+    }
     const double u_center = cx - fx * rel.dot(left) / z, half_w = fx * robot.radius_m / z;
     const int u0 = std::max(0, static_cast<int>(std::ceil(u_center - half_w)));
     const int u1 = std::min(w - 1, static_cast<int>(std::floor(u_center + half_w)));
@@ -231,9 +249,13 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
       const double height = cam_h + (cy - v) * z / fy;
       for (int u = u0; u <= u1; ++u) {
         const double s = (u - (u_center - half_w)) / (2 * half_w);
-        if (height > body_top_h && std::abs(s - 0.5) > 0.15) continue;  // the laser is narrow
+        if (height > body_top_h && std::abs(s - 0.5) > 0.15) {
+          continue;  // the laser is narrow
+        }
         float& d = depth[static_cast<size_t>(v) * w + u];
-        if (z >= d) continue;
+        if (z >= d) {
+          continue;
+        }
         d = static_cast<float>(z);
         const bool wheel = height < 0.12 && (s < 0.25 || s > 0.75);
         const Rgb colour = height > body_top_h ? Rgb{30, 30, 34}
@@ -248,7 +270,9 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
   for (const Victim& victim : world.victims) {
     const Vec2 rel = victim.position - eye;
     const double z = rel.dot(heading);
-    if (z < 0.3 || z > options_.max_range_m) continue;
+    if (z < 0.3 || z > options_.max_range_m) {
+      continue;
+    }
     const Figure figure = FigureFor(victim.posture);
     const double u_center = cx - fx * rel.dot(left) / z;
     const double half_w = fx * figure.width_m / 2 / z;
@@ -257,7 +281,9 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
     const double top = cy - fy * (figure.height_m - cam_h) / z, bottom = cy + fy * cam_h / z;
     const int v0 = std::max(0, static_cast<int>(std::ceil(top)));
     const int v1 = std::min(h - 1, static_cast<int>(std::floor(bottom)));
-    if (u0 > u1 || v0 > v1) continue;
+    if (u0 > u1 || v0 > v1) {
+      continue;
+    }
     const Vec2 facing(std::cos(victim.yaw_rad), std::sin(victim.yaw_rad));
     // Upright victims face along their yaw; lying ones lie face up, seen from the side.
     const bool front = figure.lying || facing.dot(-rel) >= 0;
@@ -270,7 +296,9 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
       const double t = (v - top) / (bottom - top);  // 0 at the top, 1 at the floor
       for (int u = u0; u <= u1; ++u) {
         float& d = depth[static_cast<size_t>(v) * w + u];
-        if (z >= d) continue;
+        if (z >= d) {
+          continue;
+        }
         double s = (u - (u_center - half_w)) / (2 * half_w);  // 0 left, 1 right
         // Figure coordinates: a along the body from the head end, b across it.
         double a = t, b = s;
@@ -296,13 +324,19 @@ void Camera::Render(const World& world, const SegmentIndex& index, const Pose2& 
               alpha = 1;
             }
           }
-          if (alpha < 0.5f) continue;
-          if (!front) photo = ta < 0.42 ? Rgb{74, 52, 36} : Rgb{196, 90, 40};  // back: hair, suit
+          if (alpha < 0.5f) {
+            continue;
+          }
+          if (!front) {
+            photo = ta < 0.42 ? Rgb{74, 52, 36} : Rgb{196, 90, 40};  // back: hair, suit
+          }
           colour = photo;
         } else {
           // Legs: two trouser legs below the photo.
           const bool leg = (b > 0.18 && b < 0.47) || (b > 0.53 && b < 0.82);
-          if (!leg) continue;
+          if (!leg) {
+            continue;
+          }
           colour = {46, 52, 78};
         }
         d = static_cast<float>(z);

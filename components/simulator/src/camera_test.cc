@@ -45,8 +45,12 @@ TEST(CameraTest, WallAheadCoversTheRowsGeometrySays) {
   walled.segments = {{{{2.2, -5}, {2.2, 5}}}};  // 2 m in front of the lens (mounted 0.2 m ahead)
   const RgbImage a = View(empty), b = View(walled);
   // fx = 160 / tan(30 deg) = 277.1; the wall's foot is at row 119.5 + 277.1 * 0.8 / 2 = 230.3.
-  for (int v = 0; v <= 229; ++v) EXPECT_FALSE(SamePixel(a, b, 160, v)) << v;
-  for (int v = 232; v < 240; ++v) EXPECT_TRUE(SamePixel(a, b, 160, v)) << v;
+  for (int v = 0; v <= 229; ++v) {
+    EXPECT_FALSE(SamePixel(a, b, 160, v)) << v;
+  }
+  for (int v = 232; v < 240; ++v) {
+    EXPECT_TRUE(SamePixel(a, b, 160, v)) << v;
+  }
 }
 
 TEST(CameraTest, FartherWallsAreDarker) {

@@ -54,7 +54,9 @@ WheelMotion StepDiffDrive(const DriveLimits& limits, const VelocityCommand& comm
   // contact can always leave); turning in place never changes a disc's clearance.
   if (after < r && after < before - 1e-12) {
     wheels.blocked = true;
-    if (!state->in_contact) ++state->collisions;
+    if (!state->in_contact) {
+      ++state->collisions;
+    }
     state->in_contact = true;
     state->linear_mps = 0;
     state->angular_radps = 0;
@@ -65,7 +67,9 @@ WheelMotion StepDiffDrive(const DriveLimits& limits, const VelocityCommand& comm
   state->linear_mps = v;
   state->angular_radps = w;
   // Hysteresis: the contact ends once the robot is clearly free again.
-  if (state->in_contact && after > r + 0.02) state->in_contact = false;
+  if (state->in_contact && after > r + 0.02) {
+    state->in_contact = false;
+  }
   return wheels;
 }
 

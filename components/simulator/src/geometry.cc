@@ -7,7 +7,9 @@ namespace saviour::simulator {
 
 double NormalizeAngle(double angle_rad) {
   double a = std::fmod(angle_rad + M_PI, 2 * M_PI);
-  if (a < 0) a += 2 * M_PI;
+  if (a < 0) {
+    a += 2 * M_PI;
+  }
   return a - M_PI;
 }
 
@@ -15,11 +17,15 @@ std::optional<double> RaySegmentDistance(const Vec2& origin, const Vec2& directi
                                          const Segment& segment) {
   const Vec2 edge = segment.b - segment.a;
   const double denom = Cross(direction, edge);
-  if (std::abs(denom) < 1e-12) return std::nullopt;
+  if (std::abs(denom) < 1e-12) {
+    return std::nullopt;
+  }
   const Vec2 to_a = segment.a - origin;
   const double t = Cross(to_a, edge) / denom;
   const double u = Cross(to_a, direction) / denom;
-  if (t < 0 || u < 0 || u > 1) return std::nullopt;
+  if (t < 0 || u < 0 || u > 1) {
+    return std::nullopt;
+  }
   return t;
 }
 
@@ -27,17 +33,23 @@ std::optional<double> RayCircleDistance(const Vec2& origin, const Vec2& directio
                                         const Circle& circle) {
   const Vec2 to_center = circle.center - origin;
   const double c = to_center.squaredNorm() - circle.radius_m * circle.radius_m;
-  if (c <= 0) return 0.0;
+  if (c <= 0) {
+    return 0.0;
+  }
   const double b = to_center.dot(direction);
   const double discriminant = b * b - c;
-  if (b <= 0 || discriminant < 0) return std::nullopt;
+  if (b <= 0 || discriminant < 0) {
+    return std::nullopt;
+  }
   return b - std::sqrt(discriminant);
 }
 
 namespace {
 int Orientation(const Vec2& p, const Vec2& q, const Vec2& r) {
   const double v = Cross(q - p, r - p);
-  if (std::abs(v) < 1e-12) return 0;
+  if (std::abs(v) < 1e-12) {
+    return 0;
+  }
   return v > 0 ? 1 : -1;
 }
 bool OnSegment(const Vec2& p, const Vec2& q, const Vec2& r) {  // q collinear with p-r
@@ -51,18 +63,30 @@ bool SegmentsIntersect(const Segment& p, const Segment& q) {
   const int o2 = Orientation(p.a, p.b, q.b);
   const int o3 = Orientation(q.a, q.b, p.a);
   const int o4 = Orientation(q.a, q.b, p.b);
-  if (o1 != o2 && o3 != o4) return true;
-  if (o1 == 0 && OnSegment(p.a, q.a, p.b)) return true;
-  if (o2 == 0 && OnSegment(p.a, q.b, p.b)) return true;
-  if (o3 == 0 && OnSegment(q.a, p.a, q.b)) return true;
-  if (o4 == 0 && OnSegment(q.a, p.b, q.b)) return true;
+  if (o1 != o2 && o3 != o4) {
+    return true;
+  }
+  if (o1 == 0 && OnSegment(p.a, q.a, p.b)) {
+    return true;
+  }
+  if (o2 == 0 && OnSegment(p.a, q.b, p.b)) {
+    return true;
+  }
+  if (o3 == 0 && OnSegment(q.a, p.a, q.b)) {
+    return true;
+  }
+  if (o4 == 0 && OnSegment(q.a, p.b, q.b)) {
+    return true;
+  }
   return false;
 }
 
 double PointSegmentDistance(const Vec2& point, const Segment& segment) {
   const Vec2 edge = segment.b - segment.a;
   const double length2 = edge.squaredNorm();
-  if (length2 == 0) return (point - segment.a).norm();
+  if (length2 == 0) {
+    return (point - segment.a).norm();
+  }
   const double u = std::clamp((point - segment.a).dot(edge) / length2, 0.0, 1.0);
   return (point - (segment.a + u * edge)).norm();
 }

@@ -48,7 +48,9 @@ TEST(LaserTest, NoReturnReportsRangeMax) {
   std::mt19937_64 rng(1);
   std::vector<float> ranges;
   laser.Scan(index, {0, 0, 0}, {}, &rng, &ranges);
-  for (float r : ranges) EXPECT_EQ(r, 20.0f);
+  for (float r : ranges) {
+    EXPECT_EQ(r, 20.0f);
+  }
 }
 
 TEST(LaserTest, OtherRobotsBlockBeams) {
@@ -78,7 +80,9 @@ TEST(LaserTest, RangeNoiseIsGaussianWithTheConfiguredSpread) {
     const double e = ranges[1] - 5.0;
     sum += e;
     sum2 += e * e;
-    if (std::abs(e) < 0.03) ++within_1_sigma;
+    if (std::abs(e) < 0.03) {
+      ++within_1_sigma;
+    }
   }
   const double mean = sum / n, stddev = std::sqrt(sum2 / n - mean * mean);
   EXPECT_NEAR(mean, 0.0, 4 * 0.03 / std::sqrt(n));

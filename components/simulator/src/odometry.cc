@@ -22,7 +22,9 @@ void Odometry::Update(const WheelMotion& wheels, double dt_s, std::mt19937_64* r
     forward += noise_.linear_stddev_m_per_sqrt_m * std::sqrt(distance) * unit(*rng);
     yaw += noise_.yaw_stddev_rad_per_sqrt_m * std::sqrt(distance) * unit(*rng);
   }
-  if (turned > 0) yaw += noise_.yaw_stddev_rad_per_sqrt_rad * std::sqrt(turned) * unit(*rng);
+  if (turned > 0) {
+    yaw += noise_.yaw_stddev_rad_per_sqrt_rad * std::sqrt(turned) * unit(*rng);
+  }
   // Midpoint integration of the measured arc.
   const double mid = pose_.yaw_rad + yaw / 2;
   pose_.x_m += forward * std::cos(mid);

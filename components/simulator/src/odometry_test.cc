@@ -11,9 +11,15 @@ TEST(OdometryTest, NoiseFreeOdometryFollowsTheWheels) {
   std::mt19937_64 rng(1);
   Odometry odometry(OdometryNoise{0, 0, 0, 0, 0}, &rng);
   // 1 m forward, a quarter turn in place, 1 m forward.
-  for (int i = 0; i < 100; ++i) odometry.Update({0.01, 0, false}, 0.01, &rng);
-  for (int i = 0; i < 100; ++i) odometry.Update({0, M_PI / 200, false}, 0.01, &rng);
-  for (int i = 0; i < 100; ++i) odometry.Update({0.01, 0, false}, 0.01, &rng);
+  for (int i = 0; i < 100; ++i) {
+    odometry.Update({0.01, 0, false}, 0.01, &rng);
+  }
+  for (int i = 0; i < 100; ++i) {
+    odometry.Update({0, M_PI / 200, false}, 0.01, &rng);
+  }
+  for (int i = 0; i < 100; ++i) {
+    odometry.Update({0.01, 0, false}, 0.01, &rng);
+  }
   EXPECT_NEAR(odometry.pose().x_m, 1.0, 1e-9);
   EXPECT_NEAR(odometry.pose().y_m, 1.0, 1e-9);
   EXPECT_NEAR(odometry.pose().yaw_rad, M_PI / 2, 1e-9);
@@ -28,7 +34,9 @@ TEST(OdometryTest, RandomErrorGrowsWithTheSquareRootOfDistance) {
   for (int run = 0; run < runs; ++run) {
     std::mt19937_64 rng(run);
     Odometry odometry(noise, &rng);
-    for (int i = 0; i < 1000; ++i) odometry.Update({0.01, 0, false}, 0.01, &rng);
+    for (int i = 0; i < 1000; ++i) {
+      odometry.Update({0.01, 0, false}, 0.01, &rng);
+    }
     const double e = odometry.pose().x_m - 10.0;
     sum += e;
     sum2 += e * e;
@@ -46,7 +54,9 @@ TEST(OdometryTest, SystematicScaleErrorDiffersPerRobotAndIsStable) {
     std::mt19937_64 rng(k);
     Odometry odometry(noise, &rng);
     sum2 += std::pow(odometry.linear_scale() - 1, 2);
-    for (int i = 0; i < 100; ++i) odometry.Update({0.01, 0, false}, 0.01, &rng);
+    for (int i = 0; i < 100; ++i) {
+      odometry.Update({0.01, 0, false}, 0.01, &rng);
+    }
     EXPECT_NEAR(odometry.pose().x_m, odometry.linear_scale(), 1e-9);
   }
   EXPECT_NEAR(std::sqrt(sum2 / robots), 0.01, 0.001);
@@ -56,7 +66,9 @@ TEST(OdometryTest, DrivingCausesHeadingDrift) {
   OdometryNoise noise{0, 0, 0, 0.005, 0};
   std::mt19937_64 rng(3);
   Odometry odometry(noise, &rng);
-  for (int i = 0; i < 2000; ++i) odometry.Update({0.01, 0, false}, 0.01, &rng);
+  for (int i = 0; i < 2000; ++i) {
+    odometry.Update({0.01, 0, false}, 0.01, &rng);
+  }
   EXPECT_NE(odometry.pose().yaw_rad, 0.0);
   EXPECT_LT(std::abs(odometry.pose().yaw_rad), 6 * 0.005 * std::sqrt(20.0));
 }

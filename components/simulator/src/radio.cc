@@ -12,7 +12,9 @@ double WssSignalDbm(const RadioParameters& radio, double distance_m, int walls) 
 }
 
 double DeliveryRatio(const RadioParameters& radio, double signal_dbm) {
-  if (signal_dbm < radio.cutoff_dbm) return 0.0;
+  if (signal_dbm < radio.cutoff_dbm) {
+    return 0.0;
+  }
   return std::min(1.0, (signal_dbm - radio.cutoff_dbm) / radio.lossy_margin_db);
 }
 

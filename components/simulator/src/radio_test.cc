@@ -41,7 +41,9 @@ TEST(RadioTest, CountsWallsOnTheLineOfSightOnly) {
   // Walls at x = 2, 5, 8 from y = -10 to 10; debris at x = 6; a closed door at x = 9;
   // a wall at x = 3 that ends below the line y = 1.
   std::vector<WorldSegment> segments;
-  for (double x : {2.0, 5.0, 8.0}) segments.push_back({{{x, -10}, {x, 10}}, SurfaceKind::kWall});
+  for (double x : {2.0, 5.0, 8.0}) {
+    segments.push_back({{{x, -10}, {x, 10}}, SurfaceKind::kWall});
+  }
   segments.push_back({{{6, -1}, {6, 1}}, SurfaceKind::kDebris});
   segments.push_back({{{9, -1}, {9, 2}}, SurfaceKind::kDoor});
   segments.push_back({{{3, -10}, {3, 0.5}}, SurfaceKind::kWall});

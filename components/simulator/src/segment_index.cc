@@ -14,15 +14,21 @@ bool SegmentMeetsBox(const Segment& s, const Vec2& lo, const Vec2& hi) {
   double t0 = 0, t1 = 1;
   for (int axis = 0; axis < 2; ++axis) {
     if (d[axis] == 0) {
-      if (s.a[axis] < lo[axis] || s.a[axis] > hi[axis]) return false;
+      if (s.a[axis] < lo[axis] || s.a[axis] > hi[axis]) {
+        return false;
+      }
       continue;
     }
     double ta = (lo[axis] - s.a[axis]) / d[axis];
     double tb = (hi[axis] - s.a[axis]) / d[axis];
-    if (ta > tb) std::swap(ta, tb);
+    if (ta > tb) {
+      std::swap(ta, tb);
+    }
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
-    if (t0 > t1) return false;
+    if (t0 > t1) {
+      return false;
+    }
   }
   return true;
 }
@@ -58,7 +64,9 @@ SegmentIndex::SegmentIndex(std::vector<WorldSegment> segments, double cell_size_
       for (int x = x0; x <= x1; ++x) {
         const Vec2 cell_lo = origin_ + Vec2(x, y) * cell_size_m_ - Vec2(margin, margin);
         const Vec2 cell_hi = cell_lo + Vec2(cell_size_m_, cell_size_m_) + 2 * Vec2(margin, margin);
-        if (SegmentMeetsBox(s, cell_lo, cell_hi)) cells[y * width_ + x].push_back(i);
+        if (SegmentMeetsBox(s, cell_lo, cell_hi)) {
+          cells[y * width_ + x].push_back(i);
+        }
       }
     }
   }
@@ -82,7 +90,9 @@ double SegmentIndex::CastRay(const Vec2& origin, const Vec2& direction, double m
   Traverse(origin, origin + direction * max_range_m, [&](int cell, double t_exit) {
     for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
       auto t = RaySegmentDistance(origin, direction, segments_[cell_items_[k]].segment);
-      if (t && *t < best) best = *t;
+      if (t && *t < best) {
+        best = *t;
+      }
     }
     // A hit found in this cell may lie beyond it (the segment spans cells); it is final only
     // once it is no farther than where the ray leaves the cell.
@@ -98,7 +108,9 @@ void SegmentIndex::RayHits(const Vec2& origin, const Vec2& direction, double max
     for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
       const uint32_t i = cell_items_[k];
       auto t = RaySegmentDistance(origin, direction, segments_[i].segment);
-      if (t && *t < max_range_m) hits->push_back({*t, i});
+      if (t && *t < max_range_m) {
+        hits->push_back({*t, i});
+      }
     }
     return true;
   });

@@ -57,7 +57,9 @@ TEST(SegmentIndexTest, AgreesWithBruteForceOnRandomWorlds) {
 TEST(SegmentIndexTest, CountsEachCrossedSegmentOnce) {
   // Three parallel walls, each spanning several cells; a long diagonal crosses all of them.
   std::vector<WorldSegment> walls;
-  for (double x : {2.0, 5.0, 8.0}) walls.push_back({{{x, -10}, {x, 10}}});
+  for (double x : {2.0, 5.0, 8.0}) {
+    walls.push_back({{{x, -10}, {x, 10}}});
+  }
   walls.push_back({{{0, 5}, {10, 5}}, SurfaceKind::kDebris});
   const SegmentIndex index(walls);
   auto all = [](SurfaceKind) { return true; };

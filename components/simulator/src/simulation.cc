@@ -24,8 +24,12 @@ constexpr uint32_t kRadioStream = 2;
 }  // namespace
 
 Status Validate(const SimulationOptions& o) {
-  if (o.robots < 1 || o.robots > 64) return Status::Error("robots must be in 1..64");
-  if (!(o.step_s > 0 && o.step_s <= 0.1)) return Status::Error("step_s must be in (0, 0.1]");
+  if (o.robots < 1 || o.robots > 64) {
+    return Status::Error("robots must be in 1..64");
+  }
+  if (!(o.step_s > 0 && o.step_s <= 0.1)) {
+    return Status::Error("step_s must be in (0, 0.1]");
+  }
   for (auto [name, rate] : {std::pair{"scan_rate_hz", o.scan_rate_hz},
                             {"odometry_rate_hz", o.odometry_rate_hz},
                             {"battery_rate_hz", o.battery_rate_hz},
@@ -35,16 +39,24 @@ Status Validate(const SimulationOptions& o) {
       return Status::Error(std::string(name) + " must be > 0 and at most one per step");
     }
   }
-  if (!(o.command_timeout_s > 0)) return Status::Error("command_timeout_s must be > 0");
+  if (!(o.command_timeout_s > 0)) {
+    return Status::Error("command_timeout_s must be > 0");
+  }
   if (!(o.drive.radius_m > 0 && o.drive.max_linear_mps > 0 && o.drive.max_angular_radps > 0 &&
         o.drive.max_linear_accel_mps2 > 0 && o.drive.max_angular_accel_radps2 > 0)) {
     return Status::Error("drive limits must be > 0");
   }
-  if (!(o.coverage_cell_m > 0)) return Status::Error("coverage_cell_m must be > 0");
-  for (double rate : {o.camera.image_rate_hz, o.camera.compressed_rate_hz}) {
-    if (rate > 1 / o.step_s) return Status::Error("camera rates must be at most one per step");
+  if (!(o.coverage_cell_m > 0)) {
+    return Status::Error("coverage_cell_m must be > 0");
   }
-  if (Status s = Validate(o.camera); !s.ok()) return s;
+  for (double rate : {o.camera.image_rate_hz, o.camera.compressed_rate_hz}) {
+    if (rate > 1 / o.step_s) {
+      return Status::Error("camera rates must be at most one per step");
+    }
+  }
+  if (Status s = Validate(o.camera); !s.ok()) {
+    return s;
+  }
   return Validate(o.laser);
 }
 
@@ -77,10 +89,14 @@ Simulation::Simulation(World world, const SimulationOptions& options,
 Result<std::unique_ptr<Simulation>> Simulation::Create(World world,
                                                        const SimulationOptions& options,
                                                        std::vector<RgbaTexture> victim_textures) {
-  if (Status s = Validate(options); !s.ok()) return s;
+  if (Status s = Validate(options); !s.ok()) {
+    return s;
+  }
   std::unique_ptr<Simulation> sim(
       new Simulation(std::move(world), options, std::move(victim_textures)));
-  if (Status s = sim->PlaceRobots(); !s.ok()) return s;
+  if (Status s = sim->PlaceRobots(); !s.ok()) {
+    return s;
+  }
   return sim;
 }
 
@@ -91,9 +107,13 @@ Status Simulation::PlaceRobots() {
   // More robots than start poses: free spots on a spiral around the station.
   const double r = options_.drive.radius_m;
   auto free = [&](const Vec2& p) {
-    if (index_.Clearance(p, r + 0.3) < r + 0.2) return false;
+    if (index_.Clearance(p, r + 0.3) < r + 0.2) {
+      return false;
+    }
     for (const auto& s : starts) {
-      if ((s.pose.position() - p).norm() < 2 * r + 0.3) return false;
+      if ((s.pose.position() - p).norm() < 2 * r + 0.3) {
+        return false;
+      }
     }
     return true;
   };
@@ -101,7 +121,9 @@ Status Simulation::PlaceRobots() {
   for (double step = 0; static_cast<int>(starts.size()) < options_.robots && step < 20000; ++step) {
     const double angle = step * 0.5, radius = 0.8 + 0.12 * step;
     const Vec2 p = world_.station_position + radius * Vec2(std::cos(angle), std::sin(angle));
-    if (!free(p)) continue;
+    if (!free(p)) {
+      continue;
+    }
     std::string id;
     do {
       id = "robot" + std::to_string(next_number++);
@@ -136,7 +158,9 @@ int Simulation::ReportVictim(const Vec2& position) {
       nearest_m = d;
     }
   }
-  if (nearest >= 0) victim_found_[nearest] = true;
+  if (nearest >= 0) {
+    victim_found_[nearest] = true;
+  }
   return nearest;
 }
 
@@ -149,7 +173,9 @@ std::vector<Circle> Simulation::OtherRobots(int robot) const {
   std::vector<Circle> others;
   others.reserve(robots_.size());
   for (int k = 0; k < robot_count(); ++k) {
-    if (k != robot) others.push_back({robots_[k].drive.pose.position(), options_.drive.radius_m});
+    if (k != robot) {
+      others.push_back({robots_[k].drive.pose.position(), options_.drive.radius_m});
+    }
   }
   return others;
 }
@@ -171,19 +197,25 @@ void Simulation::Step(SimulationListener* listener) {
   }
   time_ns_ += step_ns_;
   ++steps_;
-  if (listener) listener->OnClock(time_ns_);
+  if (listener) {
+    listener->OnClock(time_ns_);
+  }
 
   for (int k = 0; k < robot_count(); ++k) {
     Robot& robot = robots_[k];
     if (options_.laser_enabled && steps_ % scan_every_ == 0) {
       laser_.Scan(index_, robot.drive.pose, OtherRobots(k), &robot.rng, &robot.ranges_m);
       MarkExplored(robot);
-      if (listener) listener->OnScan(k, time_ns_, robot.ranges_m);
+      if (listener) {
+        listener->OnScan(k, time_ns_, robot.ranges_m);
+      }
     }
     if (listener && steps_ % odometry_every_ == 0) {
       listener->OnOdometry(k, time_ns_, robot.odometry);
     }
-    if (listener && steps_ % battery_every_ == 0) listener->OnBattery(k, time_ns_, robot.battery);
+    if (listener && steps_ % battery_every_ == 0) {
+      listener->OnBattery(k, time_ns_, robot.battery);
+    }
     const bool raw = steps_ % image_every_ == 0, compressed = steps_ % compressed_every_ == 0;
     // Frames are rendered only for a listener: they are pure output, no state depends on them.
     if (listener && options_.camera_enabled && (raw || compressed)) {
@@ -193,12 +225,18 @@ void Simulation::Step(SimulationListener* listener) {
   }
   if (options_.radio_enabled && steps_ % radio_every_ == 0) {
     std::vector<Vec2> nodes;
-    for (const Robot& robot : robots_) nodes.push_back(robot.drive.pose.position());
+    for (const Robot& robot : robots_) {
+      nodes.push_back(robot.drive.pose.position());
+    }
     nodes.push_back(world_.station_position);
     radio_.Measure(nodes, &radio_rng_, &signal_dbm_, &delivery_ratio_);
-    if (listener) listener->OnRadio(time_ns_, signal_dbm_, delivery_ratio_);
+    if (listener) {
+      listener->OnRadio(time_ns_, signal_dbm_, delivery_ratio_);
+    }
   }
-  if (listener && steps_ % truth_every_ == 0) listener->OnGroundTruth(time_ns_);
+  if (listener && steps_ % truth_every_ == 0) {
+    listener->OnGroundTruth(time_ns_);
+  }
 }
 
 void Simulation::MarkExplored(const Robot& robot) {
@@ -215,7 +253,9 @@ void Simulation::MarkExplored(const Robot& robot) {
       const Vec2 p = pose.position() + t * direction - coverage_origin_;
       const int x = static_cast<int>(std::floor(p.x() / cell));
       const int y = static_cast<int>(std::floor(p.y() / cell));
-      if (x < 0 || y < 0 || x >= coverage_width_ || y >= coverage_height_) break;
+      if (x < 0 || y < 0 || x >= coverage_width_ || y >= coverage_height_) {
+        break;
+      }
       uint8_t& c = covered_[static_cast<size_t>(y) * coverage_width_ + x];
       if (!c) {
         c = 1;

@@ -64,7 +64,9 @@ TEST(SimulationTest, EverythingComesAtItsRate) {
   auto sim = Simulation::Create(Room(), options);
   ASSERT_TRUE(sim.ok()) << sim.status().message();
   Recorder recorder;
-  for (int i = 0; i < 100; ++i) sim.value()->Step(&recorder);  // 1 s
+  for (int i = 0; i < 100; ++i) {
+    sim.value()->Step(&recorder);  // 1 s
+  }
   EXPECT_EQ(sim.value()->time_ns(), 1'000'000'000);
   EXPECT_EQ(recorder.clocks, 100);
   EXPECT_EQ(recorder.scans, 2 * 10);
@@ -100,13 +102,21 @@ TEST(SimulationTest, SameSeedSameSamplesOtherSeedOtherSamples) {
 TEST(SimulationTest, WatchdogStopsARobotWithoutCommands) {
   auto sim = Simulation::Create(Room(), {}).value();
   sim->SetCommand(0, {0.5, 0});
-  for (int i = 0; i < 40; ++i) sim->Step(nullptr);  // 0.4 s: still driving
+  for (int i = 0; i < 40; ++i) {
+    sim->Step(nullptr);  // 0.4 s: still driving
+  }
   EXPECT_GT(sim->truth(0).linear_mps, 0.3);
-  for (int i = 0; i < 20; ++i) sim->Step(nullptr);  // past 0.5 s: decelerating
-  for (int i = 0; i < 60; ++i) sim->Step(nullptr);
+  for (int i = 0; i < 20; ++i) {
+    sim->Step(nullptr);  // past 0.5 s: decelerating
+  }
+  for (int i = 0; i < 60; ++i) {
+    sim->Step(nullptr);
+  }
   EXPECT_EQ(sim->truth(0).linear_mps, 0.0);
   const double x = sim->truth(0).pose.x_m;
-  for (int i = 0; i < 100; ++i) sim->Step(nullptr);
+  for (int i = 0; i < 100; ++i) {
+    sim->Step(nullptr);
+  }
   EXPECT_EQ(sim->truth(0).pose.x_m, x);
 }
 
@@ -142,7 +152,9 @@ TEST(SimulationTest, ExtraRobotsArePlacedInFreeSpaceNearTheStation) {
 
 TEST(SimulationTest, ExploredAreaGrowsAndIsBoundedByTheRoom) {
   auto sim = Simulation::Create(Room(), {}).value();
-  for (int i = 0; i < 10; ++i) sim->Step(nullptr);  // the first scan is at step 10
+  for (int i = 0; i < 10; ++i) {
+    sim->Step(nullptr);  // the first scan is at step 10
+  }
   const double first = sim->explored_area_m2();
   EXPECT_GT(first, 5.0);
   for (int i = 0; i < 1000; ++i) {

@@ -12,8 +12,12 @@ void World::Bounds(Vec2* min, Vec2* max) const {
     add(s.segment.a);
     add(s.segment.b);
   }
-  for (const auto& v : victims) add(v.position);
-  for (const auto& r : robot_starts) add(r.pose.position());
+  for (const auto& v : victims) {
+    add(v.position);
+  }
+  for (const auto& r : robot_starts) {
+    add(r.pose.position());
+  }
   *min = lo;
   *max = hi;
 }

@@ -26,22 +26,30 @@ class Parser {
   [[noreturn]] void Fail(const YAML::Node& node, const std::string& what) const {
     std::ostringstream out;
     out << file_;
-    if (node.Mark().line >= 0) out << ":" << node.Mark().line + 1;
+    if (node.Mark().line >= 0) {
+      out << ":" << node.Mark().line + 1;
+    }
     out << ": " << what;
     throw ParseError{out.str()};
   }
 
   void CheckKeys(const YAML::Node& map, const std::string& where,
                  const std::set<std::string>& allowed) const {
-    if (!map.IsMap()) Fail(map, where + ": expected a map");
+    if (!map.IsMap()) {
+      Fail(map, where + ": expected a map");
+    }
     for (const auto& item : map) {
       const std::string key = item.first.as<std::string>();
-      if (!allowed.count(key)) Fail(item.first, where + ": unknown key '" + key + "'");
+      if (!allowed.count(key)) {
+        Fail(item.first, where + ": unknown key '" + key + "'");
+      }
     }
   }
 
   double Number(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsScalar()) Fail(node, where + ": expected a number");
+    if (!node.IsScalar()) {
+      Fail(node, where + ": expected a number");
+    }
     double value = 0;
     if (!YAML::convert<double>::decode(node, value) || !std::isfinite(value)) {
       Fail(node, where + ": expected a number, got '" + node.Scalar() + "'");
@@ -58,12 +66,16 @@ class Parser {
   double Positive(const YAML::Node& map, const char* key, const std::string& where,
                   double fallback) const {
     const double value = Number(map, key, where, fallback);
-    if (value <= 0) Fail(map[key], where + "." + key + ": must be > 0");
+    if (value <= 0) {
+      Fail(map[key], where + "." + key + ": must be > 0");
+    }
     return value;
   }
 
   std::string String(const YAML::Node& node, const std::string& where) const {
-    if (!node || !node.IsScalar()) Fail(node, where + ": expected a string");
+    if (!node || !node.IsScalar()) {
+      Fail(node, where + ": expected a string");
+    }
     return node.Scalar();
   }
 
@@ -76,7 +88,9 @@ class Parser {
   }
 
   Vec2 Point(const YAML::Node& node, const std::string& where) const {
-    if (!node.IsSequence() || node.size() != 2) Fail(node, where + ": expected [x, y]");
+    if (!node.IsSequence() || node.size() != 2) {
+      Fail(node, where + ": expected [x, y]");
+    }
     return {Number(node[0], where + "[0]"), Number(node[1], where + "[1]")};
   }
 
@@ -87,13 +101,17 @@ class Parser {
     Pose2 pose;
     pose.x_m = Number(node[0], where + "[0]");
     pose.y_m = Number(node[1], where + "[1]");
-    if (node.size() == 3) pose.yaw_rad = Number(node[2], where + "[2]");
+    if (node.size() == 3) {
+      pose.yaw_rad = Number(node[2], where + "[2]");
+    }
     return pose;
   }
 
   YAML::Node Required(const YAML::Node& map, const char* key, const std::string& where) const {
     const YAML::Node node = map[key];
-    if (!node) Fail(map, where + ": missing '" + key + "'");
+    if (!node) {
+      Fail(map, where + ": missing '" + key + "'");
+    }
     return node;
   }
 
@@ -107,8 +125,12 @@ class Parser {
     for (size_t i = 0; i < points.size(); ++i) {
       p.push_back(Point(points[i], where + "[" + std::to_string(i) + "]"));
     }
-    for (size_t i = 0; i + 1 < p.size(); ++i) out->push_back({{p[i], p[i + 1]}, kind});
-    if (closed && p.size() > 2) out->push_back({{p.back(), p.front()}, kind});
+    for (size_t i = 0; i + 1 < p.size(); ++i) {
+      out->push_back({{p[i], p[i + 1]}, kind});
+    }
+    if (closed && p.size() > 2) {
+      out->push_back({{p.back(), p.front()}, kind});
+    }
   }
 
   // An item of walls/obstacles/debris: {from, to}, {polyline, closed}, {polygon} or
@@ -118,7 +140,9 @@ class Parser {
     CheckKeys(item, where, {"from", "to", "polyline", "closed", "polygon", "box"});
     const int forms = (item["from"] ? 1 : 0) + (item["polyline"] ? 1 : 0) +
                       (item["polygon"] ? 1 : 0) + (item["box"] ? 1 : 0);
-    if (forms != 1) Fail(item, where + ": give exactly one of from/to, polyline, polygon, box");
+    if (forms != 1) {
+      Fail(item, where + ": give exactly one of from/to, polyline, polygon, box");
+    }
     if (item["from"]) {
       out->push_back({{Point(item["from"], where + ".from"),
                        Point(Required(item, "to", where), where + ".to")},
@@ -127,7 +151,9 @@ class Parser {
       const bool closed = item["closed"] ? Bool(item["closed"], where + ".closed") : false;
       Chain(item["polyline"], closed, kind, where + ".polyline", out);
     } else if (item["polygon"]) {
-      if (item["polygon"].size() < 3) Fail(item["polygon"], where + ".polygon: needs 3 points");
+      if (item["polygon"].size() < 3) {
+        Fail(item["polygon"], where + ".polygon: needs 3 points");
+      }
       Chain(item["polygon"], true, kind, where + ".polygon", out);
     } else {
       const YAML::Node box = item["box"];
@@ -135,14 +161,18 @@ class Parser {
       CheckKeys(box, w, {"center", "size", "yaw_rad"});
       const Vec2 center = Point(Required(box, "center", w), w + ".center");
       const Vec2 size = Point(Required(box, "size", w), w + ".size");
-      if (size.x() <= 0 || size.y() <= 0) Fail(box["size"], w + ".size: must be > 0");
+      if (size.x() <= 0 || size.y() <= 0) {
+        Fail(box["size"], w + ".size: must be > 0");
+      }
       const double yaw = Number(box, "yaw_rad", w, 0.0);
       const Eigen::Rotation2Dd rotation(yaw);
       std::vector<Vec2> corners;
       for (const Vec2& c : {Vec2(-1, -1), Vec2(1, -1), Vec2(1, 1), Vec2(-1, 1)}) {
         corners.push_back(center + rotation * c.cwiseProduct(size / 2));
       }
-      for (size_t i = 0; i < 4; ++i) out->push_back({{corners[i], corners[(i + 1) % 4]}, kind});
+      for (size_t i = 0; i < 4; ++i) {
+        out->push_back({{corners[i], corners[(i + 1) % 4]}, kind});
+      }
     }
   }
 
@@ -162,7 +192,9 @@ class Parser {
     radio->max_walls = static_cast<int>(max_walls);
     radio->cutoff_dbm = Number(node, "cutoff_dbm", w, radio->cutoff_dbm);
     radio->noise_stddev_db = Number(node, "noise_stddev_db", w, radio->noise_stddev_db);
-    if (radio->noise_stddev_db < 0) Fail(node["noise_stddev_db"], "radio.noise_stddev_db: < 0");
+    if (radio->noise_stddev_db < 0) {
+      Fail(node["noise_stddev_db"], "radio.noise_stddev_db: < 0");
+    }
     radio->lossy_margin_db = Positive(node, "lossy_margin_db", w, radio->lossy_margin_db);
   }
 
@@ -197,27 +229,39 @@ class Parser {
   }
 
   World Parse(const YAML::Node& root) const {
-    if (!root.IsMap()) Fail(root, "expected a map at the top level");
+    if (!root.IsMap()) {
+      Fail(root, "expected a map at the top level");
+    }
     CheckKeys(root, "world",
               {"name", "wall_height_m", "victim_scoring_radius_m", "radio", "station", "robots",
                "walls", "obstacles", "debris", "doors", "victims", "generator"});
     World world;
-    if (root["generator"]) world = GenerateBuilding(Generator(root["generator"]));
+    if (root["generator"]) {
+      world = GenerateBuilding(Generator(root["generator"]));
+    }
     world.source = file_;
     world.name = root["name"] ? String(root["name"], "name") : file_;
     world.wall_height_m = Positive(root, "wall_height_m", "world", world.wall_height_m);
     world.victim_scoring_radius_m =
         Positive(root, "victim_scoring_radius_m", "world", world.victim_scoring_radius_m);
-    if (root["radio"]) Radio(root["radio"], &world.radio);
-    if (root["station"]) world.station_position = Point(root["station"], "station");
+    if (root["radio"]) {
+      Radio(root["radio"], &world.radio);
+    }
+    if (root["station"]) {
+      world.station_position = Point(root["station"], "station");
+    }
 
     const std::pair<const char*, SurfaceKind> shapes[] = {{"walls", SurfaceKind::kWall},
                                                           {"obstacles", SurfaceKind::kObstacle},
                                                           {"debris", SurfaceKind::kDebris}};
     for (const auto& [key, kind] : shapes) {
       const YAML::Node list = root[key];
-      if (!list) continue;
-      if (!list.IsSequence()) Fail(list, std::string(key) + ": expected a list");
+      if (!list) {
+        continue;
+      }
+      if (!list.IsSequence()) {
+        Fail(list, std::string(key) + ": expected a list");
+      }
       for (size_t i = 0; i < list.size(); ++i) {
         Shape(list[i], kind, std::string(key) + "[" + std::to_string(i) + "]", &world.segments);
       }
@@ -225,16 +269,26 @@ class Parser {
 
     std::set<std::string> ids;
     auto unique_id = [&](const YAML::Node& node, const std::string& where) {
-      const std::string id = String(node, where);
-      if (id.empty()) Fail(node, where + ": must not be empty");
-      if (!ids.insert(id).second) Fail(node, where + ": duplicate id '" + id + "'");
+      std::string id = String(node, where);
+      if (id.empty()) {
+        Fail(node, where + ": must not be empty");
+      }
+      if (!ids.insert(id).second) {
+        Fail(node, where + ": duplicate id '" + id + "'");
+      }
       return id;
     };
-    for (const auto& r : world.robot_starts) ids.insert(r.id);
-    for (const auto& v : world.victims) ids.insert(v.id);
+    for (const auto& r : world.robot_starts) {
+      ids.insert(r.id);
+    }
+    for (const auto& v : world.victims) {
+      ids.insert(v.id);
+    }
 
     if (const YAML::Node doors = root["doors"]) {
-      if (!doors.IsSequence()) Fail(doors, "doors: expected a list");
+      if (!doors.IsSequence()) {
+        Fail(doors, "doors: expected a list");
+      }
       for (size_t i = 0; i < doors.size(); ++i) {
         const std::string w = "doors[" + std::to_string(i) + "]";
         CheckKeys(doors[i], w, {"id", "from", "to", "open"});
@@ -243,13 +297,17 @@ class Parser {
         door.segment = {Point(Required(doors[i], "from", w), w + ".from"),
                         Point(Required(doors[i], "to", w), w + ".to")};
         door.open = doors[i]["open"] ? Bool(doors[i]["open"], w + ".open") : true;
-        if (!door.open) world.segments.push_back({door.segment, SurfaceKind::kDoor});
+        if (!door.open) {
+          world.segments.push_back({door.segment, SurfaceKind::kDoor});
+        }
         world.doors.push_back(door);
       }
     }
 
     if (const YAML::Node robots = root["robots"]) {
-      if (!robots.IsSequence()) Fail(robots, "robots: expected a list");
+      if (!robots.IsSequence()) {
+        Fail(robots, "robots: expected a list");
+      }
       for (size_t i = 0; i < robots.size(); ++i) {
         const std::string w = "robots[" + std::to_string(i) + "]";
         CheckKeys(robots[i], w, {"id", "pose"});
@@ -261,7 +319,9 @@ class Parser {
     }
 
     if (const YAML::Node victims = root["victims"]) {
-      if (!victims.IsSequence()) Fail(victims, "victims: expected a list");
+      if (!victims.IsSequence()) {
+        Fail(victims, "victims: expected a list");
+      }
       for (size_t i = 0; i < victims.size(); ++i) {
         const std::string w = "victims[" + std::to_string(i) + "]";
         CheckKeys(victims[i], w, {"id", "position", "yaw_rad", "posture", "appearance"});
@@ -311,7 +371,9 @@ Result<World> ParseWorld(const std::string& yaml_text, const std::string& file_n
 
 Result<World> LoadWorldFile(const std::string& path) {
   std::ifstream in(path);
-  if (!in) return Status::Error(path + ": cannot open world file");
+  if (!in) {
+    return Status::Error(path + ": cannot open world file");
+  }
   std::stringstream text;
   text << in.rdbuf();
   return ParseWorld(text.str(), path);

@@ -112,7 +112,9 @@ TEST(WorldFileTest, ShippedWorldsLoad) {
   int count = 0;
   for (const auto& entry :
        std::filesystem::directory_iterator(SAVIOUR_SOURCE_DIR "/launch_configs/worlds")) {
-    if (entry.path().extension() != ".yaml") continue;
+    if (entry.path().extension() != ".yaml") {
+      continue;
+    }
     auto world = LoadWorldFile(entry.path().string());
     ASSERT_TRUE(world.ok()) << world.status().message();
     EXPECT_FALSE(world->segments.empty()) << entry.path();

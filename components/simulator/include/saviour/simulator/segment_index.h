@@ -79,7 +79,9 @@ void SegmentIndex::Traverse(const Vec2& a, const Vec2& b, Visit visit) const {
   const int max_steps = std::abs(ex - cx) + std::abs(ey - cy) + 1;
   for (int i = 0; i < max_steps; ++i) {
     if (cx >= 0 && cy >= 0 && cx < width_ && cy < height_) {
-      if (!visit(cy * width_ + cx, std::min(t_max_x, t_max_y))) return;
+      if (!visit(cy * width_ + cx, std::min(t_max_x, t_max_y))) {
+        return;
+      }
     }
     if (t_max_x < t_max_y) {
       cx += step_x;
@@ -105,7 +107,9 @@ int SegmentIndex::CountCrossings(const Vec2& a, const Vec2& b, Predicate counts)
   const Segment query{a, b};
   int crossings = 0;
   for (uint32_t i : candidates) {
-    if (counts(segments_[i].kind) && SegmentsIntersect(query, segments_[i].segment)) ++crossings;
+    if (counts(segments_[i].kind) && SegmentsIntersect(query, segments_[i].segment)) {
+      ++crossings;
+    }
   }
   return crossings;
 }
