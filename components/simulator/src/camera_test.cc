@@ -45,8 +45,12 @@ TEST(CameraTest, WallAheadCoversTheRowsGeometrySays) {
   walled.segments = {{{{2.2, -5}, {2.2, 5}}}};  // 2 m in front of the lens (mounted 0.2 m ahead)
   const RgbImage a = View(empty), b = View(walled);
   // fx = 160 / tan(30 deg) = 277.1; the wall's foot is at row 119.5 + 277.1 * 0.8 / 2 = 230.3.
-  for (int v = 0; v <= 229; ++v) EXPECT_FALSE(SamePixel(a, b, 160, v)) << v;
-  for (int v = 232; v < 240; ++v) EXPECT_TRUE(SamePixel(a, b, 160, v)) << v;
+  for (int v = 0; v <= 229; ++v) {
+    EXPECT_FALSE(SamePixel(a, b, 160, v)) << v;
+  }
+  for (int v = 232; v < 240; ++v) {
+    EXPECT_TRUE(SamePixel(a, b, 160, v)) << v;
+  }
 }
 
 TEST(CameraTest, FartherWallsAreDarker) {
@@ -87,6 +91,20 @@ TEST(CameraTest, VictimSeenFromBehindHasNoFace) {
   const uint8_t* f = Pixel(front_view, 160, 21);
   const uint8_t* b = Pixel(back_view, 160, 21);
   EXPECT_GT(f[0], b[0] + 40);
+}
+
+TEST(CameraTest, OtherRobotsAreDrawnLowAndRed) {
+  const World world;
+  const SegmentIndex index(world.segments);
+  const Camera camera(CameraOptions{}, {});
+  RgbImage with_robot, without;
+  camera.Render(world, index, {0, 0, 0}, &with_robot, {Circle{{2.5, 0}, 0.3}});
+  camera.Render(world, index, {0, 0, 0}, &without);
+  // Near side 2 m from the lens: the body (0.1-0.32 m high) covers rows 119.5 + 277.1 *
+  // (0.8 - h) / 2, i.e. 185-216; nothing is drawn above the laser (0.5 m, row 161).
+  const uint8_t* body = Pixel(with_robot, 160, 200);
+  EXPECT_GT(body[0], 2 * body[1]);
+  EXPECT_TRUE(SamePixel(with_robot, without, 160, 150));
 }
 
 TEST(CameraTest, OptionsAreValidated) {
