@@ -86,9 +86,10 @@ void Executor::Notify(const std::weak_ptr<Waitable>& waitable) {
   if (!strong) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    // Already queued: the queue holds a reference, so `strong` is not the last one.
     if (strong->queued_) return;
     strong->queued_ = true;
-    ready_.push_back(waitable);
+    ready_.push_back(std::move(strong));
   }
   wake_.notify_one();
 }
@@ -119,7 +120,7 @@ bool Executor::RunReady(Clock::time_point deadline) {
   }
   for (Node* node : nodes) next_timer = std::min(next_timer, node->RunDueTimers());
 
-  std::deque<std::weak_ptr<Waitable>> ready;
+  std::deque<std::shared_ptr<Waitable>> ready;
   std::deque<std::function<void()>> posted;
   {
     std::unique_lock<std::mutex> lock(mutex_);
@@ -127,13 +128,12 @@ bool Executor::RunReady(Clock::time_point deadline) {
     wake_.wait_until(lock, until, [&] { return stop_ || !ready_.empty() || !posted_.empty(); });
     ready.swap(ready_);
     posted.swap(posted_);
-    for (auto& w : ready) {
-      if (auto strong = w.lock()) strong->queued_ = false;
-    }
+    for (auto& w : ready) w->queued_ = false;
   }
   for (auto& work : posted) work();
+  // A waitable whose owner let go meanwhile is dropped here, on this thread, unexecuted.
   for (auto& w : ready) {
-    if (auto strong = w.lock()) strong->Execute();
+    if (w.use_count() > 1) w->Execute();
   }
   return !ready.empty() || !posted.empty();
 }

@@ -230,11 +230,16 @@ Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription, const
   std::function<void()> on_data;
   if (options.run_on_receive_thread) {
     SubscriptionBase* raw = subscription.get();
-    on_data = [weak, raw] {
-      if (auto alive = weak.lock()) {
+    on_data = [this, weak, raw] {
+      auto alive = weak.lock();
+      if (!alive) return;
+      {
         std::lock_guard<std::mutex> lock(raw->inline_mutex_);
         alive->Execute();
       }
+      // If the owner let go meanwhile, release on the executor: destroying the reader inside
+      // its own listener deadlocks the vendor.
+      if (alive.use_count() == 1) executor_->Post([last = std::move(alive)] {});
     };
   } else {
     on_data = [this, weak] { executor_->Notify(weak); };

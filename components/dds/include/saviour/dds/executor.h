@@ -62,7 +62,10 @@ class Executor {
 
   std::mutex mutex_;
   std::condition_variable wake_;
-  std::deque<std::weak_ptr<Waitable>> ready_;
+  // Strong references: a backend thread that marks work ready must never end up holding the
+  // last reference, or the subscription (and its DDS reader) would be destroyed inside the
+  // reader's own listener, which deadlocks Cyclone and Fast DDS alike.
+  std::deque<std::shared_ptr<Waitable>> ready_;
   std::deque<std::function<void()>> posted_;
   std::vector<Node*> nodes_;
   bool stop_ = false;
