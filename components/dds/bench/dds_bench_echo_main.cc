@@ -49,14 +49,15 @@ int Run(const std::string& impl, int domain) {
   using Layer = saviour::bench::LayerEndpoint<Msg>;
   if (impl == "plain") {
     return Echo<Plain, Msg>([domain](std::function<void(Msg&)> cb) {
-      return std::make_unique<Plain>(domain, "rt/bench/pong", "rt/bench/ping", std::move(cb));
+      return std::make_unique<Plain>(domain, "rt/bench/pong", "rt/bench/ping", std::move(cb),
+                                     /*replies=*/true);
     });
   }
   // "layer", "layer-inline" (Fast DDS), "cyclone" (the layer on Cyclone DDS).
   return Echo<Layer, Msg>([domain, impl](std::function<void(Msg&)> cb) {
     return std::make_unique<Layer>(domain, "/bench/pong", "/bench/ping", std::move(cb),
                                    impl == "layer-inline",
-                                   impl == "cyclone" ? "cyclonedds" : "fastdds");
+                                   impl == "cyclone" ? "cyclonedds" : "fastdds", /*replies=*/true);
   });
 }
 

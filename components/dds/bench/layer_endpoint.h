@@ -12,12 +12,15 @@
 
 namespace saviour::bench {
 
-inline dds::QosProfile BenchProfile() {
+// The plain baseline's QoS (BenchQos): keep-all 256, or keep-last 16 for the echo's replies.
+inline dds::QosProfile BenchProfile(bool keep_last = false) {
   dds::QosProfile qos;
   qos.name = "bench";
   qos.reliability = dds::QosProfile::Reliability::kReliable;
   qos.durability = dds::QosProfile::Durability::kVolatile;
-  qos.history = dds::QosProfile::History::kKeepAll;
+  qos.history =
+      keep_last ? dds::QosProfile::History::kKeepLast : dds::QosProfile::History::kKeepAll;
+  qos.depth = 16;
   qos.max_samples = 256;
   return qos;
 }
@@ -27,13 +30,13 @@ class LayerEndpoint {
  public:
   LayerEndpoint(int domain, const std::string& out_topic, const std::string& in_topic,
                 std::function<void(Msg&)> on_sample, bool on_receive_thread,
-                const std::string& backend = "fastdds") {
+                const std::string& backend = "fastdds", bool replies = false) {
     dds::NodeOptions options;
     options.name = "bench_" + std::to_string(getpid());
     options.domain_id = domain;
     options.backend = backend;
     node_ = std::move(dds::Node::Create(options)).value();
-    publisher_ = node_->CreatePublisher<Msg>(out_topic, BenchProfile()).value();
+    publisher_ = node_->CreatePublisher<Msg>(out_topic, BenchProfile(replies)).value();
     subscription_ = node_
                         ->template CreateSubscription<Msg>(
                             in_topic, BenchProfile(),

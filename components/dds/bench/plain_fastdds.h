@@ -21,11 +21,15 @@ namespace saviour::bench {
 
 namespace fdds = eprosima::fastdds::dds;
 
+// Reliable and volatile everywhere; keep-all (256, blocking when full) except for the echo's
+// replies, which keep the last 16: a reply written from the listener must never block, since
+// the blocked thread would be the one that processes the acknowledgements.
 template <class QosT>
-void BenchQos(QosT* qos) {
+void BenchQos(QosT* qos, bool keep_last = false) {
   qos->reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
   qos->durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-  qos->history().kind = fdds::KEEP_ALL_HISTORY_QOS;
+  qos->history().kind = keep_last ? fdds::KEEP_LAST_HISTORY_QOS : fdds::KEEP_ALL_HISTORY_QOS;
+  qos->history().depth = 16;
   qos->resource_limits().max_samples = 256;
   qos->resource_limits().max_instances = 1;
   qos->resource_limits().max_samples_per_instance = 256;
@@ -39,7 +43,7 @@ template <class Msg, class PubSubType>
 class PlainEndpoint : public fdds::DataReaderListener {
  public:
   PlainEndpoint(int domain, const std::string& out_topic, const std::string& in_topic,
-                std::function<void(Msg&)> on_sample)
+                std::function<void(Msg&)> on_sample, bool replies = false)
       : on_sample_(std::move(on_sample)) {
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     participant_ = factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT);
@@ -51,7 +55,7 @@ class PlainEndpoint : public fdds::DataReaderListener {
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     fdds::DataWriterQos wqos = publisher_->get_default_datawriter_qos();
-    BenchQos(&wqos);
+    BenchQos(&wqos, replies);
     wqos.representation().m_value = {fdds::XCDR_DATA_REPRESENTATION};
     writer_ = publisher_->create_datawriter(out, wqos);
     fdds::DataReaderQos rqos = subscriber_->get_default_datareader_qos();
