@@ -4,7 +4,9 @@
 //   node components/dds/bench/bench_table.mjs bench.json
 import { readFileSync } from "node:fs";
 
-const { benchmarks, context } = JSON.parse(readFileSync(process.argv[2], "utf8"));
+// Google Benchmark writes NaN (e.g. the cv of a counter that is always 0), which JSON lacks.
+const text = readFileSync(process.argv[2], "utf8").replace(/: (-?)(nan|NaN)\b/g, ": null");
+const { benchmarks, context } = JSON.parse(text);
 const medians = benchmarks.filter((b) => b.aggregate_name === "median");
 const rows = {};  // rows[kind][case][variant] = counters
 for (const b of medians) {
