@@ -66,6 +66,17 @@ void FinishKey(Serdata* d, const TypeSupport& type, const void* sample) {
   d->c.hash = HashBytes(d->keyhash.value, 16) ^ st->c.serdata_basehash;
 }
 
+// Completes a serdata built from received bytes: padding, then the key of a data sample.
+ddsi_serdata* FinishReceived(Serdata* d, ddsi_serdata_kind kind) {
+  SealBytes(d);
+  if (kind == SDK_DATA) {
+    FinishKey(d, *SertypeOf(d->c.type)->type, nullptr);
+  } else {
+    d->c.hash = SertypeOf(d->c.type)->c.serdata_basehash;
+  }
+  return &d->c;
+}
+
 bool EqKey(const ddsi_serdata* a, const ddsi_serdata* b) {
   return std::memcmp(SerdataOf(a)->keyhash.value, SerdataOf(b)->keyhash.value, 16) == 0;
 }
@@ -86,12 +97,7 @@ ddsi_serdata* FromSer(const ddsi_sertype* type, ddsi_serdata_kind kind, const nn
     std::memcpy(d->bytes.data() + off, payload + off - fragchain->min, end - off);
     off = end;
   }
-  SealBytes(d);
-  if (kind == SDK_DATA)
-    FinishKey(d, *SertypeOf(type)->type, nullptr);
-  else
-    d->c.hash = SertypeOf(type)->c.serdata_basehash;
-  return &d->c;
+  return FinishReceived(d, kind);
 }
 
 ddsi_serdata* FromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt_msg_iovlen_t niov,
@@ -103,12 +109,7 @@ ddsi_serdata* FromSerIov(const ddsi_sertype* type, ddsi_serdata_kind kind, ddsrt
     d->bytes.insert(d->bytes.end(), base, base + iov[i].iov_len);
   }
   d->bytes.resize(size);
-  SealBytes(d);
-  if (kind == SDK_DATA)
-    FinishKey(d, *SertypeOf(type)->type, nullptr);
-  else
-    d->c.hash = SertypeOf(type)->c.serdata_basehash;
-  return &d->c;
+  return FinishReceived(d, kind);
 }
 
 ddsi_serdata* FromKeyhash(const ddsi_sertype* type, const ddsi_keyhash* keyhash) {

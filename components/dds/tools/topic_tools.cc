@@ -86,6 +86,22 @@ Result<ToolNode> MakeNode(const CommonOptions& common, const std::string& role) 
   return tool;
 }
 
+// Reports a failed node or an invalid topic name; returns the exit code (0 when fine) and the
+// resolved topic.
+int Prepare(const Result<ToolNode>& tool, const std::string& name, std::string* topic) {
+  if (!tool.ok()) {
+    std::cerr << "error: " << tool.status().message() << "\n";
+    return 1;
+  }
+  auto resolved = dds::ResolveTopicName(name, "/", tool->node->name());
+  if (!resolved.ok()) {
+    std::cerr << "error: " << resolved.status().message() << "\n";
+    return 2;
+  }
+  *topic = resolved.value();
+  return 0;
+}
+
 std::string RosTypeName(const std::string& dds_type) {
   auto entry = dds::FindType(dds_type);
   return entry.ok() ? entry.value()->support->ros_name : dds_type;
@@ -185,17 +201,10 @@ int TopicList(const ListOptions& options) {
 
 int TopicEcho(const EchoOptions& options) {
   auto tool = MakeNode(options.common, "echo");
-  if (!tool.ok()) {
-    std::cerr << "error: " << tool.status().message() << "\n";
-    return 1;
-  }
+  std::string topic;
+  if (int rc = Prepare(tool, options.topic, &topic); rc != 0) return rc;
   dds::Node& node = *tool->node;
-  auto topic = dds::ResolveTopicName(options.topic, "/", node.name());
-  if (!topic.ok()) {
-    std::cerr << "error: " << topic.status().message() << "\n";
-    return 2;
-  }
-  const std::string dds_topic = dds::DdsTopicName(topic.value());
+  const std::string dds_topic = dds::DdsTopicName(topic);
   const auto deadline =
       steady_clock::now() + std::chrono::nanoseconds(static_cast<int64_t>(options.timeout_s * 1e9));
 
@@ -204,15 +213,14 @@ int TopicEcho(const EchoOptions& options) {
   if (type_name.empty() || options.qos.empty()) {
     info = WaitForPublisher(node.executor(), *tool->graph, dds_topic, options.timeout_s);
     if (info.types.empty() && type_name.empty()) {
-      std::cerr << "error: no publisher of " << topic.value() << " found in domain "
+      std::cerr << "error: no publisher of " << topic << " found in domain "
                 << options.common.domain << (options.timeout_s > 0 ? " within the timeout" : "")
                 << "; pass --type to subscribe anyway\n";
       return 1;
     }
     if (type_name.empty()) {
       if (info.types.size() > 1) {
-        std::cerr << "error: " << topic.value()
-                  << " is published with several types; pass --type\n";
+        std::cerr << "error: " << topic << " is published with several types; pass --type\n";
         return 1;
       }
       type_name = *info.types.begin();
@@ -220,7 +228,7 @@ int TopicEcho(const EchoOptions& options) {
   }
   auto entry = dds::FindType(type_name);
   if (!entry.ok()) {
-    std::cerr << "error: " << topic.value() << ": " << entry.status().message() << "\n";
+    std::cerr << "error: " << topic << ": " << entry.status().message() << "\n";
     return 1;
   }
   const dds::TypeEntry& type = *entry.value();
@@ -248,7 +256,7 @@ int TopicEcho(const EchoOptions& options) {
   int malformed = 0;
   void* sample = type.support->create();
   auto subscription = node.CreateSerializedSubscription(
-      topic.value(), *type.support, qos,
+      topic, *type.support, qos,
       [&](const dds::SerializedSample& serialized, const dds::SampleInfo&) {
         if (options.count && received >= *options.count) return;
         std::string text;
@@ -293,20 +301,13 @@ int TopicEcho(const EchoOptions& options) {
 
 int TopicHz(const HzOptions& options) {
   auto tool = MakeNode(options.common, "hz");
-  if (!tool.ok()) {
-    std::cerr << "error: " << tool.status().message() << "\n";
-    return 1;
-  }
+  std::string topic;
+  if (int rc = Prepare(tool, options.topic, &topic); rc != 0) return rc;
   dds::Node& node = *tool->node;
-  auto topic = dds::ResolveTopicName(options.topic, "/", node.name());
-  if (!topic.ok()) {
-    std::cerr << "error: " << topic.status().message() << "\n";
-    return 2;
-  }
-  auto info = WaitForPublisher(node.executor(), *tool->graph, dds::DdsTopicName(topic.value()),
-                               options.timeout_s);
+  auto info =
+      WaitForPublisher(node.executor(), *tool->graph, dds::DdsTopicName(topic), options.timeout_s);
   if (info.types.empty()) {
-    std::cerr << "error: no publisher of " << topic.value() << " found\n";
+    std::cerr << "error: no publisher of " << topic << " found\n";
     return 1;
   }
   auto entry = dds::FindType(*info.types.begin());
@@ -321,7 +322,7 @@ int TopicHz(const HzOptions& options) {
 
   std::deque<steady_clock::time_point> arrivals;
   auto subscription = node.CreateSerializedSubscription(
-      topic.value(), raw, qos, [&](const dds::SerializedSample&, const dds::SampleInfo&) {
+      topic, raw, qos, [&](const dds::SerializedSample&, const dds::SampleInfo&) {
         arrivals.push_back(steady_clock::now());
         while (static_cast<int>(arrivals.size()) > options.window + 1) arrivals.pop_front();
       });
