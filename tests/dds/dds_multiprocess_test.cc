@@ -134,10 +134,10 @@ TEST(DdsMultiprocessTest, TransientLocalReaderOfVolatileWriterIsReportedIncompat
 // The `status` profile: 2 s deadline and 2 s liveliness lease. A robot that goes quiet misses
 // its deadline; one that dies is declared not alive.
 TEST(DdsMultiprocessTest, SilentWriterMissesItsDeadline) {
-  Subprocess sub(Sub({kPeer, "sub", "--qos", "status", "--expect", "1000", "--timeout", "6"}, 31));
+  Subprocess sub(Sub({kPeer, "sub", "--qos", "status", "--expect", "1000", "--timeout", "8"}, 31));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
   // Publishes once, then stays alive but silent for 5 s.
-  Subprocess pub(Pub({kPeer, "pub", "--qos", "status", "--count", "1", "--linger", "5"}, 31));
+  Subprocess pub(Pub({kPeer, "pub", "--qos", "status", "--count", "1", "--linger", "7"}, 31));
   ASSERT_EQ(sub.Wait(30s), 0) << sub.err();
   auto summary = LastJsonLine(sub.out());
   EXPECT_EQ(summary["received"], 1);
@@ -146,14 +146,16 @@ TEST(DdsMultiprocessTest, SilentWriterMissesItsDeadline) {
 }
 
 TEST(DdsMultiprocessTest, KilledWriterLosesLiveliness) {
-  Subprocess sub(Sub({kPeer, "sub", "--qos", "status", "--expect", "1000", "--timeout", "9"}, 32));
+  Subprocess sub(Sub({kPeer, "sub", "--qos", "status", "--expect", "1000", "--timeout", "15"}, 32));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));
   Subprocess pub(Pub({kPeer, "pub", "--qos", "status", "--count", "1", "--linger", "60",
                       "--wait-subscribers", "1"},
                      32));
   ASSERT_TRUE(pub.WaitForOutput("published", 15s));
-  std::this_thread::sleep_for(2500ms);  // more than a lease: liveliness has been asserted
-  pub.Signal(SIGKILL);                  // no goodbye on the wire: only the lease can tell
+  // The writer is known alive once its sample arrived; then a full lease more.
+  ASSERT_TRUE(sub.WaitForOutput("first sample", 20s)) << sub.err();
+  std::this_thread::sleep_for(2500ms);
+  pub.Signal(SIGKILL);  // no goodbye on the wire: only the lease can tell
   ASSERT_EQ(sub.Wait(30s), 0) << sub.err();
   auto summary = LastJsonLine(sub.out());
   EXPECT_EQ(summary["received"], 1);

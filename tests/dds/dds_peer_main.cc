@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
           seen.push_back(static_cast<int>(m.last_command_id()));
           last_battery[m.robot_id()] = m.battery_fraction();
           ++received;
+          if (received == 1) std::cout << "first sample" << std::endl;  // tests wait for it
         });
     if (!s.ok()) {
       std::cerr << "error: " << s.status().message() << "\n";
