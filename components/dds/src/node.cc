@@ -12,6 +12,17 @@ SubscriptionBase::~SubscriptionBase() = default;
 
 Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOptions defaults) {
   NodeOptions options = std::move(defaults);
+  // A launcher sets these for every component it starts; the arguments below override them.
+  if (const char* domain = std::getenv("SAVIOUR_DOMAIN_ID")) {
+    char* end = nullptr;
+    const long value = std::strtol(domain, &end, 10);
+    if (end == domain || *end != '\0' || value < 0 || value > 232) {
+      return Status::Error(std::string("SAVIOUR_DOMAIN_ID '") + domain +
+                           "': expected an integer 0..232");
+    }
+    options.domain_id = static_cast<int>(value);
+  }
+  if (const char* ns = std::getenv("SAVIOUR_NAMESPACE")) options.namespace_ = ns;
   std::vector<std::string> param_files;
   std::vector<std::string> assignments;
   for (int i = 1; i < argc; ++i) {

@@ -39,7 +39,8 @@ struct NodeOptions {
 
 // Parses the standard node arguments: --name N --namespace NS --domain D --dds VENDOR
 // --qos-file F --params-file F (repeatable) -p name:=value (repeatable) --use-sim-time
-// --log-level L. Unknown arguments are an error. `defaults` provides the name and fallbacks.
+// --log-level L. Unknown arguments are an error. `defaults` provides the name and fallbacks;
+// $SAVIOUR_DOMAIN_ID and $SAVIOUR_NAMESPACE (set by `saviour launch`) come before the arguments.
 Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOptions defaults);
 
 // Counters every endpoint keeps; read them from the executor thread.

@@ -1,0 +1,58 @@
+#include "saviour/launch/network_config.h"
+
+#include <gtest/gtest.h>
+
+namespace saviour::launch {
+namespace {
+
+LaunchDescription ThreeHosts() {
+  LaunchDescription description;
+  description.file = "/m/three_hosts.yaml";
+  description.hosts = {{"station", "10.9.0.1"}, {"robot1", "10.9.0.2"}, {"robot2", "10.9.0.3"}};
+  return description;
+}
+
+TEST(NetworkConfigTest, MulticastOnOneMachineKeepsVendorDefaults) {
+  LaunchDescription description;
+  const HostNetworkConfig config = MakeHostNetworkConfig(description, "");
+  EXPECT_TRUE(config.fastdds_profiles_xml.empty());
+  EXPECT_TRUE(config.cyclonedds_xml.empty());
+  EXPECT_TRUE(config.environment.empty());
+}
+
+TEST(NetworkConfigTest, StaticPeersListEveryHostForBothVendors) {
+  LaunchDescription description = ThreeHosts();
+  description.discovery.mode = DiscoverySpec::Mode::kStaticPeers;
+  description.discovery.udp_only = true;
+  const HostNetworkConfig config = MakeHostNetworkConfig(description, "robot1");
+  for (const char* address : {"10.9.0.1", "10.9.0.2", "10.9.0.3"}) {
+    EXPECT_NE(config.fastdds_profiles_xml.find(std::string("<address>") + address + "</address>"),
+              std::string::npos);
+    EXPECT_NE(config.cyclonedds_xml.find(std::string("<Peer address=\"") + address + "\"/>"),
+              std::string::npos);
+  }
+  // The host's own address restricts the interface; no shared memory with udp_only.
+  EXPECT_NE(config.fastdds_profiles_xml.find("<interfaceWhiteList><address>10.9.0.2"),
+            std::string::npos);
+  EXPECT_EQ(config.fastdds_profiles_xml.find("SHM"), std::string::npos);
+  EXPECT_NE(config.cyclonedds_xml.find("<AllowMulticast>false</AllowMulticast>"),
+            std::string::npos);
+  EXPECT_TRUE(config.environment.empty());
+}
+
+TEST(NetworkConfigTest, DiscoveryServerPointsClientsAtTheServerHost) {
+  LaunchDescription description = ThreeHosts();
+  description.discovery.mode = DiscoverySpec::Mode::kServer;
+  description.discovery.server_host = "station";
+  description.discovery.server_port = 11900;
+  const HostNetworkConfig config = MakeHostNetworkConfig(description, "robot2");
+  EXPECT_EQ(config.environment.at("ROS_DISCOVERY_SERVER"), "10.9.0.1:11900");
+  const ComponentSpec server = MakeDiscoveryServerComponent(description, "/usr/bin/fds");
+  EXPECT_EQ(server.host, "station");
+  EXPECT_EQ(server.arguments,
+            (std::vector<std::string>{"-i", "0", "-l", "10.9.0.1", "-p", "11900"}));
+  EXPECT_TRUE(server.respawn);
+}
+
+}  // namespace
+}  // namespace saviour::launch

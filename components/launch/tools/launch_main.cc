@@ -1,0 +1,135 @@
+// saviour-launch (run as `saviour launch`): starts, watches and stops a launch file's
+// components on this host.
+//
+//   saviour launch launch_configs/mission.yaml robots:=3 [--host station] [--run-dir DIR]
+//   saviour launch FILE --check      # read and validate only; print what would start
+
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "dds_topic_watcher.h"
+#include "saviour/launch/launch_file.h"
+#include "saviour/launch/supervisor.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string SelfDirectory() {
+  char path[4096];
+  const ssize_t n = readlink("/proc/self/exe", path, sizeof(path) - 1);
+  if (n <= 0) return ".";
+  return fs::path(std::string(path, n)).parent_path().string();
+}
+
+std::string DefaultRunDir(const std::string& file, const std::string& host) {
+  const char* root = std::getenv("SAVIOUR_RUNS_DIR");
+  char stamp[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", std::localtime(&now));
+  std::string name = std::string(stamp) + "-" + fs::path(file).stem().string();
+  if (!host.empty()) name += "-" + host;
+  return (fs::path(root ? root : "runs") / name).string();
+}
+
+// Removes the shared-memory files of Fast DDS participants that no longer exist (a component
+// killed with SIGKILL cannot remove its own). Uses the vendor's tool, which checks each
+// file's lock, so live participants of other programs are left alone.
+void CleanStaleSharedMemory() {
+  if (access("/usr/bin/fastdds", R_OK) != 0 || access("/usr/bin/python3", X_OK) != 0) return;
+  if (std::system("/usr/bin/python3 /usr/bin/fastdds shm clean > /dev/null 2>&1") != 0) {
+    std::cerr << "[launch] 'fastdds shm clean' failed; stale /dev/shm/fastrtps_* files may "
+                 "remain\n";
+  }
+}
+
+void PrintPlan(const saviour::launch::LaunchDescription& description, const std::string& host) {
+  std::cout << "launch file: " << description.file << "\n";
+  for (const auto& [name, value] : description.arguments) {
+    std::cout << "  argument " << name << " = " << value << "\n";
+  }
+  for (const auto& component : description.components) {
+    if (!host.empty() && !component.host.empty() && component.host != host) continue;
+    std::cout << "  " << component.name << (component.host.empty() ? "" : " @" + component.host)
+              << ": " << component.executable;
+    for (const std::string& argument : component.arguments) std::cout << " " << argument;
+    if (component.domain) std::cout << "  [domain " << *component.domain << "]";
+    if (!component.dds.empty()) std::cout << "  [" << component.dds << "]";
+    if (component.required) std::cout << "  [required]";
+    if (component.respawn) std::cout << "  [respawn]";
+    std::cout << "\n";
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Start a Saviour launch file: every component as its own process"};
+  std::string file, host, run_dir;
+  std::vector<std::string> assignments;
+  bool check = false;
+  app.add_option("file", file, "Launch file (YAML)")->required()->check(CLI::ExistingFile);
+  app.add_option("arguments", assignments, "Launch arguments as name:=value");
+  app.add_option("--host", host, "Start only this host's components (multi-host launches)");
+  app.add_option("--run-dir", run_dir,
+                 "Folder for logs and generated files (default runs/TIME-FILE[-HOST], or under "
+                 "$SAVIOUR_RUNS_DIR)");
+  app.add_flag("--check", check, "Read and validate the file, print the plan, start nothing");
+  CLI11_PARSE(app, argc, argv);
+
+  auto arguments = saviour::launch::ParseArgumentAssignments(assignments);
+  if (!arguments.ok()) {
+    std::cerr << "saviour launch: " << arguments.status().message() << "\n";
+    return 2;
+  }
+  saviour::launch::LoadOptions options;
+  options.arguments = arguments.value();
+  options.executable_dirs = {SelfDirectory()};
+  auto description = saviour::launch::LoadLaunchFile(file, options);
+  if (!description.ok()) {
+    std::cerr << "saviour launch: " << description.status().message() << "\n";
+    return 2;
+  }
+  if (!host.empty()) {
+    bool known = false;
+    for (const auto& spec : description->hosts) known = known || spec.name == host;
+    if (!known) {
+      std::cerr << "saviour launch: --host " << host << ": not under 'hosts:' in " << file << "\n";
+      return 2;
+    }
+  }
+  if (check) {
+    PrintPlan(description.value(), host);
+    return 0;
+  }
+
+  if (run_dir.empty()) run_dir = DefaultRunDir(file, host);
+  std::error_code error;
+  fs::create_directories(run_dir, error);
+  if (error) {
+    std::cerr << "saviour launch: cannot create " << run_dir << ": " << error.message() << "\n";
+    return 1;
+  }
+  run_dir = fs::absolute(run_dir).string();
+
+  saviour::launch::DdsTopicWatcher watcher;
+  saviour::launch::SupervisorOptions supervisor_options;
+  supervisor_options.run_dir = run_dir;
+  supervisor_options.host = host;
+  supervisor_options.color = isatty(STDOUT_FILENO) && std::getenv("NO_COLOR") == nullptr;
+  supervisor_options.topic_watcher = &watcher;
+  supervisor_options.after_exit = CleanStaleSharedMemory;
+  if (access("/usr/libexec/coreutils/libstdbuf.so", R_OK) == 0) {
+    supervisor_options.line_buffering_library = "/usr/libexec/coreutils/libstdbuf.so";
+  }
+  saviour::launch::Supervisor supervisor(std::move(description).value(), supervisor_options);
+  return supervisor.Run();
+}
