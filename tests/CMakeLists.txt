@@ -1,5 +1,5 @@
 # Integration tests: real processes on real DDS, each test in its own domain ids.
-add_library(saviour_test_support STATIC support/subprocess.cc)
+add_library(saviour_test_support STATIC support/subprocess.cc support/virtual_network.cc)
 target_include_directories(saviour_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
 
 saviour_executable(dds_peer SRCS dds/dds_peer_main.cc DEPS saviour_dds CLI11::CLI11
@@ -77,3 +77,8 @@ endif()
 saviour_test(simulator_process_test SRCS simulator/simulator_process_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 90)
 add_dependencies(simulator_process_test saviour-sim saviour)
+
+# saviour launch with real components; the three-host cases build network namespaces (root).
+saviour_test(launch_process_test SRCS launch/launch_process_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 240)
+add_dependencies(launch_process_test saviour-launch saviour-sim saviour)

@@ -13,5 +13,5 @@ saviour_test(launch_unit_test
   DEPS saviour_launch yaml-cpp)
 
 saviour_executable(saviour-launch
-  SRCS tools/launch_main.cc tools/dds_topic_watcher.cc
+  SRCS tools/launch_main.cc tools/dds_topic_watcher.cc tools/shared_memory_cleanup.cc
   DEPS saviour_launch saviour_dds CLI11::CLI11)

@@ -23,7 +23,13 @@ std::vector<std::string> StaticPeers(const LaunchDescription& description) {
 // probe that many participant ports per peer (Fast DDS's default is 4).
 constexpr int kParticipantsPerHost = 32;
 
-std::string FastDdsProfile(const LaunchDescription& description, const std::string& address) {
+// The GUID prefix `fast-discovery-server -i 0` takes ("DS" 00 "_EPROSIMA").
+constexpr const char* kServerZeroPrefix = "44.53.00.5f.45.50.52.4f.53.49.4d.41";
+
+// `as_client`: in server mode, participants are discovery SUPER_CLIENTs of the server, so
+// tools that list everything (topic echo, the launcher's wait_for) see every endpoint.
+std::string FastDdsProfile(const LaunchDescription& description, const std::string& address,
+                           bool as_client) {
   const DiscoverySpec& discovery = description.discovery;
   std::string xml =
       "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n"
@@ -58,6 +64,27 @@ std::string FastDdsProfile(const LaunchDescription& description, const std::stri
       xml += "          <locator><udpv4><address>" + peer + "</address></udpv4></locator>\n";
     }
     xml += "        </initialPeersList>\n      </builtin>\n";
+  }
+  if (discovery.mode == DiscoverySpec::Mode::kServer && as_client) {
+    const HostSpec* server = FindHost(description, discovery.server_host);
+    xml += std::string(
+               "      <builtin>\n"
+               "        <discovery_config>\n"
+               "          <discoveryProtocol>SUPER_CLIENT</discoveryProtocol>\n"
+               "          <discoveryServersList>\n"
+               "            <RemoteServer prefix=\"") +
+           kServerZeroPrefix +
+           "\">\n"
+           "              <metatrafficUnicastLocatorList>\n"
+           "                <locator><udpv4><address>" +
+           (server ? server->address : "127.0.0.1") + "</address><port>" +
+           std::to_string(discovery.server_port) +
+           "</port></udpv4></locator>\n"
+           "              </metatrafficUnicastLocatorList>\n"
+           "            </RemoteServer>\n"
+           "          </discoveryServersList>\n"
+           "        </discovery_config>\n"
+           "      </builtin>\n";
   }
   xml += "      <userTransports>\n        <transport_id>saviour_udp</transport_id>\n";
   if (!discovery.udp_only) xml += "        <transport_id>saviour_shm</transport_id>\n";
@@ -113,12 +140,10 @@ HostNetworkConfig MakeHostNetworkConfig(const LaunchDescription& description,
   const bool defaults =
       discovery.mode == DiscoverySpec::Mode::kMulticast && !discovery.udp_only && address.empty();
   if (defaults) return config;
-  config.fastdds_profiles_xml = FastDdsProfile(description, address);
+  config.fastdds_profiles_xml = FastDdsProfile(description, address, /*as_client=*/true);
   config.cyclonedds_xml = CycloneConfig(description, address);
-  if (discovery.mode == DiscoverySpec::Mode::kServer) {
-    const HostSpec* server = FindHost(description, discovery.server_host);
-    config.environment["ROS_DISCOVERY_SERVER"] =
-        (server ? server->address : "127.0.0.1") + ":" + std::to_string(discovery.server_port);
+  if (discovery.mode == DiscoverySpec::Mode::kServer && host == discovery.server_host) {
+    config.fastdds_server_profiles_xml = FastDdsProfile(description, address, /*as_client=*/false);
   }
   return config;
 }

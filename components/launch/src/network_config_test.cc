@@ -17,7 +17,6 @@ TEST(NetworkConfigTest, MulticastOnOneMachineKeepsVendorDefaults) {
   const HostNetworkConfig config = MakeHostNetworkConfig(description, "");
   EXPECT_TRUE(config.fastdds_profiles_xml.empty());
   EXPECT_TRUE(config.cyclonedds_xml.empty());
-  EXPECT_TRUE(config.environment.empty());
 }
 
 TEST(NetworkConfigTest, StaticPeersListEveryHostForBothVendors) {
@@ -37,7 +36,6 @@ TEST(NetworkConfigTest, StaticPeersListEveryHostForBothVendors) {
   EXPECT_EQ(config.fastdds_profiles_xml.find("SHM"), std::string::npos);
   EXPECT_NE(config.cyclonedds_xml.find("<AllowMulticast>false</AllowMulticast>"),
             std::string::npos);
-  EXPECT_TRUE(config.environment.empty());
 }
 
 TEST(NetworkConfigTest, DiscoveryServerPointsClientsAtTheServerHost) {
@@ -46,7 +44,13 @@ TEST(NetworkConfigTest, DiscoveryServerPointsClientsAtTheServerHost) {
   description.discovery.server_host = "station";
   description.discovery.server_port = 11900;
   const HostNetworkConfig config = MakeHostNetworkConfig(description, "robot2");
-  EXPECT_EQ(config.environment.at("ROS_DISCOVERY_SERVER"), "10.9.0.1:11900");
+  EXPECT_NE(config.fastdds_profiles_xml.find("<discoveryProtocol>SUPER_CLIENT"), std::string::npos);
+  EXPECT_NE(config.fastdds_profiles_xml.find("<address>10.9.0.1</address><port>11900</port>"),
+            std::string::npos);
+  EXPECT_TRUE(config.fastdds_server_profiles_xml.empty());  // not the server's host
+  const HostNetworkConfig station = MakeHostNetworkConfig(description, "station");
+  EXPECT_FALSE(station.fastdds_server_profiles_xml.empty());
+  EXPECT_EQ(station.fastdds_server_profiles_xml.find("CLIENT"), std::string::npos);
   const ComponentSpec server = MakeDiscoveryServerComponent(description, "/usr/bin/fds");
   EXPECT_EQ(server.host, "station");
   EXPECT_EQ(server.arguments,

@@ -105,6 +105,7 @@ class Supervisor::Impl {
   SupervisorOptions options_;
   std::vector<Process> processes_;
   HostNetworkConfig network_;
+  std::map<std::string, std::string> host_environment_;  // points at the files written
   std::ofstream launch_log_;
   size_t next_to_start_ = 0;
   Clock::time_point waiting_since_ = Clock::now();
@@ -131,19 +132,26 @@ bool Supervisor::Impl::Prepare() {
   network_ = MakeHostNetworkConfig(description_, options_.host);
   if (!network_.fastdds_profiles_xml.empty()) {
     std::ofstream(FilePath("fastdds_profiles.xml")) << network_.fastdds_profiles_xml;
-    network_.environment["FASTRTPS_DEFAULT_PROFILES_FILE"] = FilePath("fastdds_profiles.xml");
+    host_environment_["FASTRTPS_DEFAULT_PROFILES_FILE"] = FilePath("fastdds_profiles.xml");
   }
   if (!network_.cyclonedds_xml.empty()) {
     std::ofstream(FilePath("cyclonedds.xml")) << network_.cyclonedds_xml;
-    network_.environment["CYCLONEDDS_URI"] = "file://" + FilePath("cyclonedds.xml");
+    host_environment_["CYCLONEDDS_URI"] = "file://" + FilePath("cyclonedds.xml");
   }
   std::vector<ComponentSpec> components;
   if (description_.discovery.mode == DiscoverySpec::Mode::kServer) {
+    Say("warning: discovery mode 'server' does not yet deliver data across hosts (a server "
+        "serves one domain; docs/MULTI_HOST.md); prefer static_peers");
     components.push_back(
         MakeDiscoveryServerComponent(description_, "/usr/bin/fast-discovery-server"));
+    if (!network_.fastdds_server_profiles_xml.empty()) {
+      const std::string file = FilePath("fastdds_server_profiles.xml");
+      std::ofstream(file) << network_.fastdds_server_profiles_xml;
+      components.back().environment["FASTRTPS_DEFAULT_PROFILES_FILE"] = file;
+    }
   }
   // The launcher's own participants (the TopicWatcher's) discover the way its children do.
-  for (const auto& [name, value] : network_.environment) setenv(name.c_str(), value.c_str(), 1);
+  for (const auto& [name, value] : host_environment_) setenv(name.c_str(), value.c_str(), 1);
   for (const ComponentSpec& spec : description_.components) components.push_back(spec);
   size_t colour = 0;
   for (ComponentSpec& spec : components) {
@@ -184,7 +192,7 @@ std::vector<std::string> Supervisor::Impl::Environment(const Process& process) c
     const char* equals = std::strchr(*entry, '=');
     if (equals) variables[std::string(*entry, static_cast<size_t>(equals - *entry))] = equals + 1;
   }
-  for (const auto& [name, value] : network_.environment) variables[name] = value;
+  for (const auto& [name, value] : host_environment_) variables[name] = value;
   const ComponentSpec& spec = process.spec;
   if (!spec.dds.empty()) variables["SAVIOUR_DDS"] = spec.dds;
   if (!spec.qos_file.empty()) variables["SAVIOUR_QOS_FILE"] = spec.qos_file;
@@ -481,7 +489,6 @@ int Supervisor::Impl::Run() {
     exit_code_ = all_zero ? 0 : 1;
     Say(std::string("every component has ended") + (all_zero ? "" : " (some with errors)"));
   }
-  if (options_.after_exit) options_.after_exit();
   close(signal_fd);
   sigprocmask(SIG_SETMASK, &previous, nullptr);
   Say("done; logs in " + options_.run_dir);

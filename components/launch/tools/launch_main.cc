@@ -12,12 +12,14 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "dds_topic_watcher.h"
 #include "saviour/launch/launch_file.h"
 #include "saviour/launch/supervisor.h"
+#include "shared_memory_cleanup.h"
 
 namespace {
 
@@ -38,17 +40,6 @@ std::string DefaultRunDir(const std::string& file, const std::string& host) {
   std::string name = std::string(stamp) + "-" + fs::path(file).stem().string();
   if (!host.empty()) name += "-" + host;
   return (fs::path(root ? root : "runs") / name).string();
-}
-
-// Removes the shared-memory files of Fast DDS participants that no longer exist (a component
-// killed with SIGKILL cannot remove its own). Uses the vendor's tool, which checks each
-// file's lock, so live participants of other programs are left alone.
-void CleanStaleSharedMemory() {
-  if (access("/usr/bin/fastdds", R_OK) != 0 || access("/usr/bin/python3", X_OK) != 0) return;
-  if (std::system("/usr/bin/python3 /usr/bin/fastdds shm clean > /dev/null 2>&1") != 0) {
-    std::cerr << "[launch] 'fastdds shm clean' failed; stale /dev/shm/fastrtps_* files may "
-                 "remain\n";
-  }
 }
 
 void PrintPlan(const saviour::launch::LaunchDescription& description, const std::string& host) {
@@ -120,16 +111,19 @@ int main(int argc, char** argv) {
   }
   run_dir = fs::absolute(run_dir).string();
 
-  saviour::launch::DdsTopicWatcher watcher;
+  auto watcher = std::make_unique<saviour::launch::DdsTopicWatcher>();
   saviour::launch::SupervisorOptions supervisor_options;
   supervisor_options.run_dir = run_dir;
   supervisor_options.host = host;
   supervisor_options.color = isatty(STDOUT_FILENO) && std::getenv("NO_COLOR") == nullptr;
-  supervisor_options.topic_watcher = &watcher;
-  supervisor_options.after_exit = CleanStaleSharedMemory;
+  supervisor_options.topic_watcher = watcher.get();
   if (access("/usr/libexec/coreutils/libstdbuf.so", R_OK) == 0) {
     supervisor_options.line_buffering_library = "/usr/libexec/coreutils/libstdbuf.so";
   }
   saviour::launch::Supervisor supervisor(std::move(description).value(), supervisor_options);
-  return supervisor.Run();
+  const int exit_code = supervisor.Run();
+  // The watcher's own participants map shared memory too: gone before the clean-up looks.
+  watcher.reset();
+  saviour::launch::CleanStaleFastDdsSharedMemory();
+  return exit_code;
 }

@@ -1,10 +1,9 @@
 // Turns a launch file's `discovery:` section into what each DDS vendor reads on one host:
 // a Fast DDS XML profile (FASTRTPS_DEFAULT_PROFILES_FILE), a Cyclone DDS configuration
-// (CYCLONEDDS_URI) and, for the discovery server, ROS_DISCOVERY_SERVER. Pure: returns text.
+// (CYCLONEDDS_URI) and, on the discovery server's host, the server's own profile. Pure.
 #ifndef SAVIOUR_LAUNCH_NETWORK_CONFIG_H_
 #define SAVIOUR_LAUNCH_NETWORK_CONFIG_H_
 
-#include <map>
 #include <string>
 
 #include "saviour/launch/launch_description.h"
@@ -14,8 +13,8 @@ namespace saviour::launch {
 struct HostNetworkConfig {
   std::string fastdds_profiles_xml;  // "" = vendor defaults
   std::string cyclonedds_xml;        // "" = vendor defaults
-  // Variables every component of the host gets, besides the two files above.
-  std::map<std::string, std::string> environment;
+  // Transports only, for `fast-discovery-server` itself (server mode, its host only).
+  std::string fastdds_server_profiles_xml;
 };
 
 // `host` is the name given with --host ("" when the whole launch runs on one machine).

@@ -35,8 +35,6 @@ struct SupervisorOptions {
   TopicWatcher* topic_watcher = nullptr;  // needed when a component has `wait_for`
   // Preloaded into children so their stdout is line-buffered through the pipe ("" = none).
   std::string line_buffering_library;
-  // Called once every child has exited (e.g. to remove stale shared-memory files).
-  std::function<void()> after_exit;
 };
 
 class Supervisor {
