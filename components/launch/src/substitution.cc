@@ -136,13 +136,24 @@ Result<std::string> Expand(const std::string& body, const SubstitutionContext& c
     }
     return kind == "robot" ? *context.robot : std::to_string(*context.index);
   }
+  if (kind == "word") {
+    char* end = nullptr;
+    const long n = words.size() >= 2 ? std::strtol(words[1].c_str(), &end, 10) : 0;
+    if (words.size() < 2 || *end != '\0' || n < 1) {
+      return Status::Error(whole + ": expected $(word N TEXT) with N >= 1");
+    }
+    if (static_cast<size_t>(n) + 1 >= words.size()) {
+      return Status::Error(whole + ": TEXT has fewer than " + words[1] + " words");
+    }
+    return words[static_cast<size_t>(n) + 1];
+  }
   if (kind == "eval") {
     Result<long long> value = EvaluateIntegerExpression(body.substr(body.find("eval") + 4));
     if (!value.ok()) return value.status();
     return std::to_string(value.value());
   }
   return Status::Error(whole + ": unknown substitution '" + kind +
-                       "' (known: arg, env, dir, robot, index, eval)");
+                       "' (known: arg, env, dir, robot, index, word, eval)");
 }
 
 }  // namespace

@@ -45,6 +45,9 @@ TEST_F(SubstitutionTest, NestsAndEvaluatesIntegerArithmetic) {
   EXPECT_EQ(Expand("$(eval ($(arg robots) + 1) * 2 - 7 / 2 % 2)"), "7");
   EXPECT_EQ(Expand("/$(robot)/scan"), "/robot2/scan");
   EXPECT_EQ(Expand("$(eval -3 + 5)"), "2");
+  arguments_["start_robot2"] = "1.2 15.6 0.5";
+  EXPECT_EQ(Expand("$(word 2 $(arg start_$(robot)))"), "15.6");
+  EXPECT_EQ(Expand("$(word 3 $(arg start_$(robot)))"), "0.5");
 }
 
 TEST_F(SubstitutionTest, ErrorsNameTheSubstitution) {
@@ -57,6 +60,8 @@ TEST_F(SubstitutionTest, ErrorsNameTheSubstitution) {
   EXPECT_NE(ErrorOf("$(eval 1 / 0)").find("division by zero"), std::string::npos);
   EXPECT_NE(ErrorOf("$(eval 1 +)").find("expected a number"), std::string::npos);
   EXPECT_NE(ErrorOf("$(eval 2 x)").find("unexpected"), std::string::npos);
+  EXPECT_NE(ErrorOf("$(word 4 a b c)").find("fewer than 4 words"), std::string::npos);
+  EXPECT_NE(ErrorOf("$(word zero a)").find("expected $(word N TEXT)"), std::string::npos);
 }
 
 }  // namespace

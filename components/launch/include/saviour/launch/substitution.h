@@ -5,6 +5,8 @@
 //   $(env NAME DEFAULT)  ... or DEFAULT when unset
 //   $(dir)               the directory of the file being read (absolute)
 //   $(robot) $(index)    inside the robot template: "robot3" and 3
+//   $(word N TEXT)       the N-th (from 1) space-separated word of TEXT, e.g.
+//                        $(word 2 $(arg start_$(robot))) with start_robot1:="1.2 14.4 0"
 //   $(eval EXPR)         integer arithmetic: + - * / % and parentheses, e.g.
 //                        $(eval $(arg domain_base) + $(index))
 //

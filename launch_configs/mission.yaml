@@ -1,0 +1,43 @@
+# The default rescue mission: the simulator with its robots, every robot's components as
+# separate processes on real DDS. Run it with
+#
+#   build/bin/saviour launch launch_configs/mission.yaml [robots:=2] [world:=...] [robot_dds:=cyclonedds]
+#
+# Robot k's onboard domain is domain_base + k, the station's is domain_base (docs/TOPICS.md).
+# Components join as they land (navigation, victims, routing, station: see the issues).
+arguments:
+  robots: {default: 3, description: "robots (1..4: each needs a start_robotK)"}
+  world: $(dir)/worlds/collapsed_building.yaml
+  # Where the mission deploys each robot (x y yaw in the map frame): SLAM starts there.
+  start_robot1: "1.2 29.4 0"
+  start_robot2: "1.2 30.6 0"
+  start_robot3: "2.4 29.4 0"
+  start_robot4: "2.4 30.6 0"
+  domain_base: 10
+  station_dds: {default: fastdds, description: DDS vendor of the simulator and station}
+  robot_dds: {default: fastdds, description: DDS vendor of every robot's components}
+  real_time_factor: 1
+  duration: {default: 0, description: "simulated seconds, then the mission ends (0 = until Ctrl-C)"}
+  seed: 1
+
+components:
+  - name: sim
+    executable: saviour-sim
+    args: [run, --world, $(arg world), --robots, $(arg robots), --domain-base, $(arg domain_base),
+           --real-time-factor, $(arg real_time_factor), --duration, $(arg duration),
+           --seed, $(arg seed)]
+    dds: $(arg station_dds)
+    required: true
+
+robots: $(arg robots)
+robot_template:
+  dds: $(arg robot_dds)
+  components:
+    - name: slam
+      executable: saviour-slam
+      args: [node, --robot, $(robot), --use-sim-time, --initial-pose,
+             "$(word 1 $(arg start_$(robot)))", "$(word 2 $(arg start_$(robot)))",
+             "$(word 3 $(arg start_$(robot)))"]
+      domain: $(eval $(arg domain_base) + $(index))
+      wait_for: [{topic: /clock}]
+      respawn: true

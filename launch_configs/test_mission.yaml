@@ -1,0 +1,17 @@
+# A small, fast mission for tests and quick checks: two robots in the test room, twice real
+# time, one simulated minute.
+arguments:
+  domain_base: 90
+  robot_dds: fastdds
+  duration: 60
+components:
+  - include: mission.yaml
+    arguments:
+      robots: 2
+      world: $(dir)/worlds/test_room.yaml
+      start_robot1: "2 4 0"
+      start_robot2: "2 6 0"
+      domain_base: $(arg domain_base)
+      robot_dds: $(arg robot_dds)
+      real_time_factor: 2
+      duration: $(arg duration)
