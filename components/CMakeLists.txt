@@ -1,4 +1,5 @@
 add_subdirectory(dds)
 add_subdirectory(launch)
+add_subdirectory(navigation)
 add_subdirectory(slam)
 add_subdirectory(simulator)

@@ -1,0 +1,134 @@
+// Navigator: one robot's navigation, from what it knows (pose, scan, map, teammates, victims,
+// links, orders) to a velocity command, by the potential field (potential_field.h), under the
+// safety layer (safety.h). Also the paper's rules around the field: a permanent repeller
+// every 15 s, stop and stay at a victim; and beyond it: stuck detection with an escape, and
+// the operator's orders (explore, goal, path, teleop with a dead-man timeout, stop/resume).
+// Times are seconds on one clock (sim time in missions). Not thread-safe.
+#ifndef SAVIOUR_NAVIGATION_NAVIGATOR_H_
+#define SAVIOUR_NAVIGATION_NAVIGATOR_H_
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "saviour/navigation/coverage_grid.h"
+#include "saviour/navigation/potential_field.h"
+#include "saviour/navigation/safety.h"
+
+namespace saviour::navigation {
+
+// The modes of saviour_msgs/RobotStatus (same values).
+enum class Mode : uint8_t {
+  kIdle = 0,
+  kExplore = 1,
+  kGoal = 2,
+  kPath = 3,
+  kTeleop = 4,
+  kStoppedAtVictim = 5,
+  kEmergencyStop = 6,
+  kStuck = 7,
+};
+
+struct Order {
+  enum class Kind { kStop, kGoal, kPath, kTeleop, kMode, kResume };
+  Kind kind = Kind::kStop;
+  Vec2 goal = Vec2::Zero();
+  std::vector<Vec2> path;
+  Mode mode = Mode::kIdle;  // for kMode
+};
+
+struct NavigatorOptions {
+  PotentialFieldOptions field;
+  SafetyOptions safety;
+  CoverageOptions coverage;
+  Mode initial_mode = Mode::kExplore;
+  double max_speed_mps = 0.6;
+  double max_turn_rps = 1.5;
+  double turn_gain = 2.0;             // rad/s per rad of heading error
+  double force_for_full_speed = 0.8;  // |F| at which the robot drives at max_speed
+  double min_force = 0.05;            // below it, the field gives no direction
+  double repeller_period_s = 15.0;    // rule 6
+  double goal_tolerance_m = 0.35;
+  double waypoint_tolerance_m = 0.5;
+  double victim_stop_distance_m = 1.0;  // rule 5: closer than this, stop and stay
+  double victim_min_confidence = 0.5;   // probable (>= 0.5) and definite victims attract
+  double teleop_timeout_s = 0.5;        // dead-man: no teleop message for this long, stop
+  double stuck_window_s = 8.0;          // progress is judged over this window ...
+  double stuck_distance_m = 0.25;       // ... and must exceed this
+  double escape_duration_s = 3.0;
+  int obstacle_sectors = 24;  // the live scan enters the field as one point per sector
+};
+
+struct Victim {
+  Vec2 position = Vec2::Zero();
+  double confidence = 0;  // [0, 1]
+};
+
+struct NavigationOutput {
+  double linear_mps = 0;
+  double angular_rps = 0;
+  Mode mode = Mode::kIdle;
+  ForceBreakdown forces;
+  bool safety_limited = false;  // the safety layer cut the forces' speed
+  std::optional<Vec2> new_repeller;
+};
+
+class Navigator {
+ public:
+  explicit Navigator(NavigatorOptions options);
+
+  void SetPose(const Pose2& pose, double time_s);
+  // Laser scan in the robot frame (x forward): angle_min, increment, ranges; `range_max` and
+  // beyond mean no return. NaN ranges are skipped.
+  void SetScan(double angle_min, double angle_increment, const std::vector<float>& ranges,
+               double range_max);
+  void AddWalls(const std::vector<Segment2>& segments);
+  void SetWalls(std::vector<Segment2> segments);  // a full map replaces what was added
+  void SetTeammate(const std::string& id, const Vec2& position, bool stopped_at_victim);
+  void SetVictim(const std::string& id, const Victim& victim);
+  void SetNeighbours(std::vector<Neighbour> neighbours);
+  void HandleOrder(const Order& order);
+  void SetTeleop(double linear_mps, double angular_rps, double time_s);
+
+  NavigationOutput Update(double time_s);
+
+  Mode mode() const { return mode_; }
+  const std::vector<Vec2>& repellers() const { return repellers_; }
+  const CoverageGrid& coverage() const { return coverage_; }
+  const std::vector<Vec2>& path() const { return path_; }
+
+ private:
+  void SwitchTo(Mode mode);
+  bool Autonomous() const;
+  std::optional<Vec2> CurrentTarget();
+  NavigationOutput FollowField(NavigationOutput output);
+  std::vector<Vec2> ObstaclePoints() const;  // live scan, map frame, one per sector
+  // Probable or definite, and no teammate already stopped at it.
+  bool Attracts(const Victim& victim) const;
+
+  NavigatorOptions options_;
+  Mode mode_;
+  Mode mode_before_stop_ = Mode::kIdle;       // what RESUME returns to
+  Mode mode_before_escape_ = Mode::kExplore;  // what a finished escape returns to
+  std::optional<Pose2> pose_;
+  std::vector<Vec2> scan_points_;  // robot frame, valid returns only
+  std::vector<Segment2> walls_;
+  std::map<std::string, std::pair<Vec2, bool>> teammates_;
+  std::map<std::string, Victim> victims_;
+  std::vector<Neighbour> neighbours_;
+  std::vector<Vec2> repellers_;
+  CoverageGrid coverage_;
+  std::optional<Vec2> goal_;
+  std::vector<Vec2> path_;
+  size_t next_waypoint_ = 0;
+  double teleop_linear_ = 0, teleop_angular_ = 0, teleop_time_ = -1e9;
+  double last_repeller_time_ = -1;
+  std::vector<std::pair<double, Vec2>> progress_;  // recent (time, position)
+  double escape_until_ = -1;
+  double escape_turn_ = 0;
+};
+
+}  // namespace saviour::navigation
+
+#endif  // SAVIOUR_NAVIGATION_NAVIGATOR_H_

@@ -1,0 +1,28 @@
+// The hard safety layer: whatever the forces say, the robot never drives into what its laser
+// sees. A forward speed is allowed only if the corridor the robot sweeps while braking from it
+// (plus a margin) is free; turning in place is always allowed. Pure.
+#ifndef SAVIOUR_NAVIGATION_SAFETY_H_
+#define SAVIOUR_NAVIGATION_SAFETY_H_
+
+#include <vector>
+
+#include "saviour/navigation/types.h"
+
+namespace saviour::navigation {
+
+struct SafetyOptions {
+  double robot_radius_m = 0.3;
+  double margin_m = 0.08;          // kept free around the robot's disc
+  double deceleration_mps2 = 1.0;  // the base's braking
+  double reaction_time_s = 0.15;   // one scan period plus latency
+};
+
+// Largest forward speed in [0, requested] that can stop before hitting any of `points` (the
+// live scan, robot frame: x forward). A negative request (backing up) is limited the same way
+// by points behind.
+double LimitSpeed(double requested_mps, const std::vector<Vec2>& points_robot_frame,
+                  const SafetyOptions& options);
+
+}  // namespace saviour::navigation
+
+#endif  // SAVIOUR_NAVIGATION_SAFETY_H_

@@ -1,0 +1,261 @@
+#include "saviour/navigation/navigator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace saviour::navigation {
+
+Navigator::Navigator(NavigatorOptions options)
+    : options_(options), mode_(options.initial_mode), coverage_(options.coverage) {}
+
+void Navigator::SetPose(const Pose2& pose, double time_s) {
+  pose_ = pose;
+  progress_.emplace_back(time_s, pose.position);
+  while (progress_.size() > 2 && progress_[1].first <= time_s - options_.stuck_window_s) {
+    progress_.erase(progress_.begin());
+  }
+}
+
+void Navigator::SetScan(double angle_min, double angle_increment, const std::vector<float>& ranges,
+                        double range_max) {
+  scan_points_.clear();
+  std::vector<Beam> beams;
+  beams.reserve(ranges.size());
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    const double range = ranges[i];
+    if (!std::isfinite(range) || range <= 0) continue;
+    const double angle = angle_min + angle_increment * static_cast<double>(i);
+    const bool hit = range < range_max * 0.999;
+    if (hit) scan_points_.emplace_back(range * std::cos(angle), range * std::sin(angle));
+    if (pose_) beams.push_back({pose_->yaw + angle, std::min(range, range_max), hit});
+  }
+  if (pose_) coverage_.AddScan(*pose_, beams);
+}
+
+void Navigator::AddWalls(const std::vector<Segment2>& segments) {
+  walls_.insert(walls_.end(), segments.begin(), segments.end());
+}
+
+void Navigator::SetWalls(std::vector<Segment2> segments) { walls_ = std::move(segments); }
+
+void Navigator::SetTeammate(const std::string& id, const Vec2& position, bool stopped_at_victim) {
+  teammates_[id] = {position, stopped_at_victim};
+}
+
+void Navigator::SetVictim(const std::string& id, const Victim& victim) { victims_[id] = victim; }
+
+void Navigator::SetNeighbours(std::vector<Neighbour> neighbours) {
+  neighbours_ = std::move(neighbours);
+}
+
+void Navigator::SetTeleop(double linear_mps, double angular_rps, double time_s) {
+  teleop_linear_ = linear_mps;
+  teleop_angular_ = angular_rps;
+  teleop_time_ = time_s;
+}
+
+void Navigator::SwitchTo(Mode mode) {
+  if (mode == Mode::kEmergencyStop && mode_ != Mode::kEmergencyStop) mode_before_stop_ = mode_;
+  mode_ = mode;
+  progress_.clear();  // a new task gets a fresh stuck window
+}
+
+void Navigator::HandleOrder(const Order& order) {
+  switch (order.kind) {
+    case Order::Kind::kStop:
+      SwitchTo(Mode::kEmergencyStop);
+      break;
+    case Order::Kind::kResume:
+      if (mode_ == Mode::kEmergencyStop) SwitchTo(mode_before_stop_);
+      break;
+    case Order::Kind::kGoal:
+      goal_ = order.goal;
+      SwitchTo(Mode::kGoal);
+      break;
+    case Order::Kind::kPath:
+      path_ = order.path;
+      next_waypoint_ = 0;
+      SwitchTo(path_.empty() ? Mode::kIdle : Mode::kPath);
+      break;
+    case Order::Kind::kTeleop:
+      SwitchTo(Mode::kTeleop);
+      break;
+    case Order::Kind::kMode:
+      SwitchTo(order.mode);
+      break;
+  }
+}
+
+bool Navigator::Autonomous() const {
+  return mode_ == Mode::kExplore || mode_ == Mode::kGoal || mode_ == Mode::kPath ||
+         mode_ == Mode::kStuck;
+}
+
+std::optional<Vec2> Navigator::CurrentTarget() {
+  const Vec2& here = pose_->position;
+  if (mode_ == Mode::kGoal && goal_) {
+    if ((*goal_ - here).norm() < options_.goal_tolerance_m) {
+      SwitchTo(Mode::kIdle);
+      return std::nullopt;
+    }
+    return goal_;
+  }
+  if (mode_ == Mode::kPath) {
+    while (next_waypoint_ < path_.size()) {
+      const bool last = next_waypoint_ + 1 == path_.size();
+      const double tolerance = last ? options_.goal_tolerance_m : options_.waypoint_tolerance_m;
+      if ((path_[next_waypoint_] - here).norm() >= tolerance) return path_[next_waypoint_];
+      ++next_waypoint_;
+    }
+    SwitchTo(Mode::kIdle);
+  }
+  return std::nullopt;
+}
+
+bool Navigator::Attracts(const Victim& victim) const {
+  if (victim.confidence < options_.victim_min_confidence) return false;
+  for (const auto& [id, teammate] : teammates_) {
+    const auto& [position, stopped_at_victim] = teammate;
+    if (stopped_at_victim &&
+        (position - victim.position).norm() < 1.5 * options_.victim_stop_distance_m) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::vector<Vec2> Navigator::ObstaclePoints() const {
+  // The nearest return per angular sector, so a wall counts about as often as its extent and
+  // not as often as the beams that hit it.
+  const int sectors = options_.obstacle_sectors;
+  std::vector<double> nearest(sectors, std::numeric_limits<double>::infinity());
+  std::vector<Vec2> chosen(sectors);
+  for (const Vec2& point : scan_points_) {
+    const double angle = std::atan2(point.y(), point.x());
+    const int sector =
+        std::clamp(static_cast<int>((angle + M_PI) / (2 * M_PI) * sectors), 0, sectors - 1);
+    const double distance = point.norm();
+    if (distance < nearest[sector]) {
+      nearest[sector] = distance;
+      chosen[sector] = point;
+    }
+  }
+  std::vector<Vec2> points;
+  const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
+  for (int i = 0; i < sectors; ++i) {
+    if (!std::isfinite(nearest[i])) continue;
+    const Vec2& p = chosen[i];
+    points.push_back(pose_->position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()));
+  }
+  return points;
+}
+
+NavigationOutput Navigator::Update(double time_s) {
+  NavigationOutput output;
+  if (!pose_) {
+    output.mode = mode_;
+    return output;
+  }
+  const Vec2& here = pose_->position;
+  // Rule 5: close enough to a victim, stop and stay.
+  if (mode_ == Mode::kExplore) {
+    for (const auto& [id, victim] : victims_) {
+      if (Attracts(victim) && (victim.position - here).norm() < options_.victim_stop_distance_m) {
+        SwitchTo(Mode::kStoppedAtVictim);
+        break;
+      }
+    }
+  }
+  if (Autonomous()) {
+    // Rule 6: every repeller_period_s the current position becomes a permanent repeller.
+    if (last_repeller_time_ < 0) last_repeller_time_ = time_s;
+    if (time_s - last_repeller_time_ >= options_.repeller_period_s) {
+      repellers_.push_back(here);
+      output.new_repeller = here;
+      last_repeller_time_ = time_s;
+    }
+    // No progress over the window: drop a repeller and turn towards the most open side.
+    if (mode_ != Mode::kStuck && progress_.size() >= 2 &&
+        progress_.back().first - progress_.front().first >= options_.stuck_window_s &&
+        (progress_.back().second - progress_.front().second).norm() < options_.stuck_distance_m) {
+      repellers_.push_back(here);
+      output.new_repeller = here;
+      double best_free = -1;
+      for (const Vec2& point : scan_points_) {
+        if (point.norm() > best_free) {
+          best_free = point.norm();
+          escape_turn_ = WrapAngle(pose_->yaw + std::atan2(point.y(), point.x()));
+        }
+      }
+      if (best_free < 0) escape_turn_ = WrapAngle(pose_->yaw + M_PI);
+      mode_before_escape_ = mode_;
+      escape_until_ = time_s + options_.escape_duration_s;
+      mode_ = Mode::kStuck;
+      progress_.clear();
+    }
+    if (mode_ == Mode::kStuck && time_s >= escape_until_) {
+      mode_ = mode_before_escape_;
+      progress_.clear();
+    }
+  }
+  output.mode = mode_;
+  switch (mode_) {
+    case Mode::kTeleop: {
+      if (time_s - teleop_time_ <= options_.teleop_timeout_s) {
+        output.linear_mps = LimitSpeed(teleop_linear_, scan_points_, options_.safety);
+        output.safety_limited = output.linear_mps != teleop_linear_;
+        output.angular_rps = teleop_angular_;
+      }
+      return output;
+    }
+    case Mode::kExplore:
+    case Mode::kGoal:
+    case Mode::kPath:
+    case Mode::kStuck:
+      return FollowField(output);
+    default:
+      return output;  // idle, stopped: no motion
+  }
+}
+
+NavigationOutput Navigator::FollowField(NavigationOutput output) {
+  FieldInputs inputs;
+  inputs.pose = *pose_;
+  inputs.wall_segments = walls_;
+  inputs.obstacle_points = ObstaclePoints();
+  for (const auto& [id, teammate] : teammates_) inputs.teammates.push_back(teammate.first);
+  inputs.repellers = repellers_;
+  std::optional<Vec2> target = CurrentTarget();
+  output.mode = mode_;
+  if (mode_ == Mode::kIdle) return output;  // just arrived
+  if (mode_ == Mode::kExplore) {
+    inputs.uncleared = coverage_.Attraction(pose_->position);
+    for (const auto& [id, victim] : victims_) {
+      if (Attracts(victim)) inputs.victims.push_back(victim.position);
+    }
+    inputs.neighbours = neighbours_;
+  } else if (mode_ == Mode::kStuck) {
+    inputs.goal = pose_->position + 2.0 * Vec2(std::cos(escape_turn_), std::sin(escape_turn_));
+  }
+  if (target) inputs.goal = target;
+  output.forces = ComputeForces(inputs, options_.field);
+
+  const Vec2 total = output.forces.Total();
+  double linear = 0, angular = 0;
+  if (total.norm() < options_.min_force) {
+    angular = 0.5;  // no direction: look around
+  } else {
+    const double error = WrapAngle(std::atan2(total.y(), total.x()) - pose_->yaw);
+    angular = std::clamp(options_.turn_gain * error, -options_.max_turn_rps, options_.max_turn_rps);
+    const double alignment = std::max(0.0, std::cos(error));
+    linear = options_.max_speed_mps * alignment * alignment *
+             std::min(1.0, total.norm() / options_.force_for_full_speed);
+  }
+  output.linear_mps = LimitSpeed(linear, scan_points_, options_.safety);
+  output.safety_limited = output.linear_mps < linear - 1e-9;
+  output.angular_rps = angular;
+  return output;
+}
+
+}  // namespace saviour::navigation

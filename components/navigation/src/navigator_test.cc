@@ -1,0 +1,204 @@
+#include "saviour/navigation/navigator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace saviour::navigation {
+namespace {
+
+// A scan with every beam at `range` (no return when range >= 20).
+void Scan(Navigator* navigator, float range, int beams = 181) {
+  navigator->SetScan(-M_PI / 2, M_PI / (beams - 1), std::vector<float>(beams, range), 20.0);
+}
+
+Order OrderOf(Order::Kind kind) {
+  Order order;
+  order.kind = kind;
+  return order;
+}
+
+NavigatorOptions Options(Mode initial = Mode::kExplore) {
+  NavigatorOptions options;
+  options.initial_mode = initial;
+  return options;
+}
+
+TEST(NavigatorTest, DrivesTowardsAnOperatorGoalAndStopsThere) {
+  Navigator navigator(Options(Mode::kIdle));
+  navigator.SetPose(Pose2{Vec2(0, 0), 0}, 0);
+  Scan(&navigator, 25);
+  Order order;
+  order.kind = Order::Kind::kGoal;
+  order.goal = Vec2(5, 0);
+  navigator.HandleOrder(order);
+  NavigationOutput out = navigator.Update(0);
+  EXPECT_EQ(out.mode, Mode::kGoal);
+  EXPECT_GT(out.linear_mps, 0.3);
+  EXPECT_NEAR(out.angular_rps, 0, 1e-9);
+  EXPECT_GT(out.forces.goal.x(), 0);
+  // A goal to the left turns the robot first.
+  order.goal = Vec2(0, 5);
+  navigator.HandleOrder(order);
+  out = navigator.Update(0.1);
+  EXPECT_GT(out.angular_rps, 0);
+  EXPECT_LT(out.linear_mps, 0.05);
+  // Arrived: idle, no motion.
+  navigator.SetPose(Pose2{Vec2(0, 4.9), M_PI / 2}, 1);
+  out = navigator.Update(1);
+  EXPECT_EQ(out.mode, Mode::kIdle);
+  EXPECT_EQ(out.linear_mps, 0);
+}
+
+TEST(NavigatorTest, FollowsAPathWaypointByWaypoint) {
+  Navigator navigator(Options(Mode::kIdle));
+  Scan(&navigator, 25);
+  Order order;
+  order.kind = Order::Kind::kPath;
+  order.path = {Vec2(2, 0), Vec2(2, 2), Vec2(0, 2)};
+  navigator.HandleOrder(order);
+  const std::vector<std::pair<Vec2, Vec2>> legs = {
+      {Vec2(0, 0), Vec2(2, 0)}, {Vec2(1.9, 0), Vec2(2, 2)}, {Vec2(2, 1.9), Vec2(0, 2)}};
+  double t = 0;
+  for (const auto& [at, towards] : legs) {
+    navigator.SetPose(Pose2{at, 0}, t);
+    const NavigationOutput out = navigator.Update(t);
+    EXPECT_EQ(out.mode, Mode::kPath);
+    EXPECT_GT(out.forces.goal.dot(towards - at), 0) << "leg towards " << towards.transpose();
+    t += 1;
+  }
+  navigator.SetPose(Pose2{Vec2(0.1, 2), M_PI}, t);
+  EXPECT_EQ(navigator.Update(t).mode, Mode::kIdle);
+}
+
+TEST(NavigatorTest, TeleopObeysTheDeadManTimeoutAndTheSafetyLayer) {
+  Navigator navigator(Options(Mode::kIdle));
+  navigator.SetPose(Pose2{}, 0);
+  Scan(&navigator, 25);
+  navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
+  navigator.SetTeleop(0.4, 0.2, 0.0);
+  NavigationOutput out = navigator.Update(0.3);
+  EXPECT_EQ(out.mode, Mode::kTeleop);
+  EXPECT_DOUBLE_EQ(out.linear_mps, 0.4);
+  EXPECT_DOUBLE_EQ(out.angular_rps, 0.2);
+  out = navigator.Update(0.6);  // 0.6 s without a teleop message
+  EXPECT_EQ(out.linear_mps, 0);
+  EXPECT_EQ(out.angular_rps, 0);
+  // A wall 0.35 m ahead: the operator cannot drive into it.
+  Scan(&navigator, 0.35);
+  navigator.SetTeleop(0.4, 0, 1.0);
+  out = navigator.Update(1.1);
+  EXPECT_EQ(out.linear_mps, 0);
+  EXPECT_TRUE(out.safety_limited);
+}
+
+TEST(NavigatorTest, StopAndResumeReturnToThePreviousMode) {
+  Navigator navigator(Options(Mode::kExplore));
+  navigator.SetPose(Pose2{}, 0);
+  Scan(&navigator, 5);
+  navigator.HandleOrder(OrderOf(Order::Kind::kStop));
+  NavigationOutput out = navigator.Update(0);
+  EXPECT_EQ(out.mode, Mode::kEmergencyStop);
+  EXPECT_EQ(out.linear_mps, 0);
+  EXPECT_EQ(out.angular_rps, 0);
+  navigator.HandleOrder(OrderOf(Order::Kind::kResume));
+  EXPECT_EQ(navigator.Update(0.1).mode, Mode::kExplore);
+  Order idle;
+  idle.kind = Order::Kind::kMode;
+  idle.mode = Mode::kIdle;
+  navigator.HandleOrder(idle);
+  EXPECT_EQ(navigator.Update(0.2).mode, Mode::kIdle);
+}
+
+TEST(NavigatorTest, DropsAPermanentRepellerEveryFifteenSeconds) {
+  Navigator navigator(Options(Mode::kExplore));
+  Scan(&navigator, 25);
+  int dropped = 0;
+  for (int step = 0; step <= 460; ++step) {  // 46 s at 10 Hz, moving steadily
+    const double t = step * 0.1;
+    navigator.SetPose(Pose2{Vec2(0.05 * step, 0), 0}, t);
+    if (navigator.Update(t).new_repeller) ++dropped;
+  }
+  EXPECT_EQ(dropped, 3);  // at 15, 30 and 45 s
+  ASSERT_EQ(navigator.repellers().size(), 3u);
+  EXPECT_NEAR(navigator.repellers()[0].x(), 0.05 * 150, 1e-9);
+}
+
+TEST(NavigatorTest, StopsAndStaysAtAVictimUnlessATeammateIsAlreadyThere) {
+  Navigator navigator(Options(Mode::kExplore));
+  navigator.SetPose(Pose2{Vec2(0, 0), 0}, 0);
+  Scan(&navigator, 25);
+  navigator.SetVictim("robot2/1", Victim{Vec2(3, 0), 0.9});
+  NavigationOutput out = navigator.Update(0);
+  EXPECT_EQ(out.mode, Mode::kExplore);
+  EXPECT_GT(out.forces.victims.x(), 0);
+  navigator.SetPose(Pose2{Vec2(2.2, 0), 0}, 1);
+  out = navigator.Update(1);
+  EXPECT_EQ(out.mode, Mode::kStoppedAtVictim);
+  EXPECT_EQ(out.linear_mps, 0);
+  navigator.SetPose(Pose2{Vec2(2.2, 0), 0}, 30);
+  EXPECT_EQ(navigator.Update(30).mode, Mode::kStoppedAtVictim);
+
+  // A victim a teammate already stands at neither attracts nor stops this robot; a weak
+  // hypothesis neither.
+  Navigator other(Options(Mode::kExplore));
+  other.SetPose(Pose2{Vec2(0, 0), 0}, 0);
+  Scan(&other, 25);
+  other.SetTeammate("robot2", Vec2(3.5, 0), /*stopped_at_victim=*/true);
+  other.SetVictim("robot2/1", Victim{Vec2(3, 0), 0.9});
+  other.SetVictim("robot3/1", Victim{Vec2(0, 3), 0.2});
+  out = other.Update(0);
+  EXPECT_EQ(out.forces.victims, Vec2::Zero());
+  other.SetPose(Pose2{Vec2(2.5, 0), 0}, 1);
+  EXPECT_EQ(other.Update(1).mode, Mode::kExplore);
+}
+
+TEST(NavigatorTest, DetectsBeingStuckAndEscapes) {
+  NavigatorOptions options = Options(Mode::kGoal);
+  Navigator navigator(options);
+  Order order;
+  order.kind = Order::Kind::kGoal;
+  order.goal = Vec2(10, 0);
+  navigator.HandleOrder(order);
+  Scan(&navigator, 25);
+  NavigationOutput out;
+  double t = 0;
+  for (; t < options.stuck_window_s + 0.5; t += 0.1) {  // it never moves
+    navigator.SetPose(Pose2{Vec2(0, 0), 0}, t);
+    out = navigator.Update(t);
+    if (out.mode == Mode::kStuck) break;
+  }
+  EXPECT_EQ(out.mode, Mode::kStuck);
+  EXPECT_TRUE(out.new_repeller);
+  for (double end = t + options.escape_duration_s + 0.2; t < end; t += 0.1) {
+    navigator.SetPose(Pose2{Vec2(0, 0.02 * t), 0}, t);
+    out = navigator.Update(t);
+  }
+  EXPECT_EQ(out.mode, Mode::kGoal);  // back to its task
+}
+
+TEST(NavigatorTest, ExploresTowardsUnclearedSpaceAndAvoidsAWallAhead) {
+  Navigator navigator(Options(Mode::kExplore));
+  navigator.SetPose(Pose2{Vec2(0, 0), 0}, 0);
+  Scan(&navigator, 6);
+  NavigationOutput out = navigator.Update(0);
+  EXPECT_GT(out.forces.uncleared.norm(), 0);
+  // A wall across the way 0.5 m ahead: the wall force pushes back and the safety layer
+  // allows no more than a crawl.
+  navigator.SetWalls({{Vec2(0.5, -3), Vec2(0.5, 3)}});
+  Scan(&navigator, 0.5);
+  out = navigator.Update(0.1);
+  EXPECT_LT(out.forces.walls.x(), 0);
+  EXPECT_LT(out.linear_mps, 0.1);
+}
+
+TEST(NavigatorTest, WithoutAPoseItCommandsNothing) {
+  Navigator navigator(Options(Mode::kExplore));
+  Scan(&navigator, 2);
+  const NavigationOutput out = navigator.Update(0);
+  EXPECT_EQ(out.linear_mps, 0);
+  EXPECT_EQ(out.angular_rps, 0);
+}
+
+}  // namespace
+}  // namespace saviour::navigation
