@@ -23,6 +23,7 @@ saviour_library(saviour_dds
     src/executor.cc
     src/fake_backend.cc
     src/log.cc
+    src/message_conversions.cc
     src/names.cc
     src/node.cc
     src/parameters.cc
@@ -42,6 +43,7 @@ saviour_library(saviour_dds_registry
 
 saviour_test(dds_unit_test
   SRCS
+    src/message_conversions_test.cc
     src/names_test.cc
     src/qos_test.cc
     src/parameters_test.cc
