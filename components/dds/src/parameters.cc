@@ -54,4 +54,15 @@ Status Parameters::SetFromArgument(const std::string& assignment) {
   return Status();
 }
 
+Status ParameterBindings::Apply(const Parameters& parameters, const std::string& component) const {
+  for (const auto& [name, value] : parameters.values()) {
+    auto it = bindings_.find(name);
+    if (it == bindings_.end()) {
+      return Status::Error("unknown " + component + " parameter '" + name + "'");
+    }
+    if (Status s = it->second(parameters, name); !s.ok()) return s;
+  }
+  return Status();
+}
+
 }  // namespace saviour::dds

@@ -65,3 +65,34 @@ TEST(ParametersTest, NodeArguments) {
 
 }  // namespace
 }  // namespace saviour::dds
+
+namespace saviour::dds {
+namespace {
+
+TEST(ParameterBindingsTest, ReadsBoundFieldsAndRejectsUnknownNamesAndBadValues) {
+  struct {
+    double gain = 1.0;
+    int beams = 181;
+    bool enabled = false;
+  } options;
+  ParameterBindings bindings;
+  bindings.Bind("field.gain", &options.gain);
+  bindings.Bind("beams", &options.beams);
+  bindings.Bind("enabled", &options.enabled);
+  Parameters parameters;
+  ASSERT_TRUE(parameters.SetFromArgument("field.gain:=2.5").ok());
+  ASSERT_TRUE(parameters.SetFromArgument("enabled:=true").ok());
+  ASSERT_TRUE(bindings.Apply(parameters, "test").ok());
+  EXPECT_DOUBLE_EQ(options.gain, 2.5);
+  EXPECT_EQ(options.beams, 181);
+  EXPECT_TRUE(options.enabled);
+
+  ASSERT_TRUE(parameters.SetFromArgument("gian:=3").ok());
+  EXPECT_EQ(bindings.Apply(parameters, "test").message(), "unknown test parameter 'gian'");
+  Parameters bad;
+  ASSERT_TRUE(bad.SetFromArgument("beams:=many").ok());
+  EXPECT_NE(bindings.Apply(bad, "test").message().find("parameter 'beams'"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace saviour::dds

@@ -6,6 +6,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <functional>
 #include <map>
 #include <string>
 
@@ -44,6 +45,27 @@ class Parameters {
  private:
   void Flatten(const std::string& prefix, const YAML::Node& node);
   std::map<std::string, YAML::Node> values_;
+};
+
+// Binds parameter names to the fields of an options struct (Cartographer's
+// Create*Options, as a table): Apply reads every parameter that is set into its field and
+// rejects names nobody bound, so a typo in a parameter file is an error, not a silent default.
+class ParameterBindings {
+ public:
+  template <class T>
+  void Bind(const std::string& name, T* field) {
+    bindings_[name] = [field](const Parameters& parameters, const std::string& n) -> Status {
+      auto value = parameters.Get<T>(n, *field);
+      if (!value.ok()) return value.status();
+      *field = value.value();
+      return Status();
+    };
+  }
+  // `component` names the owner in the error, e.g. "unknown navigation parameter 'gian'".
+  Status Apply(const Parameters& parameters, const std::string& component) const;
+
+ private:
+  std::map<std::string, std::function<Status(const Parameters&, const std::string&)>> bindings_;
 };
 
 }  // namespace saviour::dds
