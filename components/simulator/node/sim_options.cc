@@ -1,4 +1,5 @@
 #include "sim_options.h"
+
 namespace saviour::simulator {
 
 Result<SimulationOptions> SimulationOptionsFromParameters(const dds::Parameters& parameters,
