@@ -9,3 +9,11 @@ saviour_test(navigation_unit_test
   SRCS src/coverage_grid_test.cc src/navigator_test.cc src/potential_field_test.cc
        src/safety_test.cc
   DEPS saviour_navigation)
+
+# The DDS side: saviour-navigation (run through `saviour navigation ...`).
+saviour_library(saviour_navigation_node
+  SRCS node/conversion.cc node/navigation_node.cc node/navigation_node_options.cc
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/node
+  PUBLIC_DEPS saviour_navigation saviour_dds)
+saviour_executable(saviour-navigation SRCS node/main.cc DEPS saviour_navigation_node CLI11::CLI11)
+saviour_test(navigation_node_test SRCS node/conversion_test.cc DEPS saviour_navigation_node)

@@ -1,0 +1,68 @@
+#include "navigation_node_options.h"
+
+namespace saviour::navigation {
+namespace {
+
+void BindRepulsion(dds::ParameterBindings* bindings, const std::string& prefix,
+                   RepulsionOptions* repulsion) {
+  bindings->Bind(prefix + ".gain", &repulsion->gain);
+  bindings->Bind(prefix + ".influence_m", &repulsion->influence_m);
+  bindings->Bind(prefix + ".near_distance_m", &repulsion->near_distance_m);
+  bindings->Bind(prefix + ".near_gain", &repulsion->near_gain);
+}
+
+}  // namespace
+
+Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& parameters,
+                                                        NavigatorOptions o) {
+  dds::ParameterBindings b;
+  PotentialFieldOptions& f = o.field;
+  b.Bind("field.robot_radius_m", &f.robot_radius_m);
+  BindRepulsion(&b, "field.walls", &f.walls);
+  BindRepulsion(&b, "field.robots", &f.robots);
+  BindRepulsion(&b, "field.repellers", &f.repellers);
+  b.Bind("field.goal_gain", &f.goal_gain);
+  b.Bind("field.goal_max_force", &f.goal_max_force);
+  b.Bind("field.victim_gain", &f.victim_gain);
+  b.Bind("field.victim_max_force", &f.victim_max_force);
+  b.Bind("field.uncleared_gain", &f.uncleared_gain);
+  b.Bind("field.access_gain", &f.access_gain);
+  b.Bind("field.access_weak_dbm", &f.access_weak_dbm);
+  b.Bind("field.access_cutoff_dbm", &f.access_cutoff_dbm);
+  b.Bind("field.rotational_reduction", &f.rotational_reduction);
+  b.Bind("safety.robot_radius_m", &o.safety.robot_radius_m);
+  b.Bind("safety.margin_m", &o.safety.margin_m);
+  b.Bind("safety.deceleration_mps2", &o.safety.deceleration_mps2);
+  b.Bind("safety.reaction_time_s", &o.safety.reaction_time_s);
+  b.Bind("coverage.cell_m", &o.coverage.cell_m);
+  b.Bind("coverage.camera_fov_rad", &o.coverage.camera_fov_rad);
+  b.Bind("coverage.clear_range_m", &o.coverage.clear_range_m);
+  b.Bind("coverage.wall_margin_m", &o.coverage.wall_margin_m);
+  b.Bind("coverage.attraction_length_m", &o.coverage.attraction_length_m);
+  b.Bind("coverage.attraction_radius_m", &o.coverage.attraction_radius_m);
+  b.Bind("max_speed_mps", &o.max_speed_mps);
+  b.Bind("max_turn_rps", &o.max_turn_rps);
+  b.Bind("turn_gain", &o.turn_gain);
+  b.Bind("force_for_full_speed", &o.force_for_full_speed);
+  b.Bind("min_force", &o.min_force);
+  b.Bind("repeller_period_s", &o.repeller_period_s);
+  b.Bind("goal_tolerance_m", &o.goal_tolerance_m);
+  b.Bind("waypoint_tolerance_m", &o.waypoint_tolerance_m);
+  b.Bind("victim_stop_distance_m", &o.victim_stop_distance_m);
+  b.Bind("victim_min_confidence", &o.victim_min_confidence);
+  b.Bind("teleop_timeout_s", &o.teleop_timeout_s);
+  b.Bind("stuck_window_s", &o.stuck_window_s);
+  b.Bind("stuck_distance_m", &o.stuck_distance_m);
+  b.Bind("escape_duration_s", &o.escape_duration_s);
+  b.Bind("obstacle_sectors", &o.obstacle_sectors);
+  if (Status s = b.Apply(parameters, "navigation"); !s.ok()) return s;
+  if (o.max_speed_mps <= 0 || o.repeller_period_s <= 0 || o.obstacle_sectors < 4 ||
+      o.field.walls.influence_m <= 0 || o.coverage.cell_m <= 0) {
+    return Status::Error(
+        "navigation parameters: max_speed_mps, repeller_period_s, field.walls.influence_m and "
+        "coverage.cell_m must be > 0, obstacle_sectors >= 4");
+  }
+  return o;
+}
+
+}  // namespace saviour::navigation
