@@ -46,7 +46,7 @@ struct NavigatorOptions {
   double max_speed_mps = 0.6;
   double max_turn_rps = 1.5;
   double turn_gain = 2.0;             // rad/s per rad of heading error
-  double force_for_full_speed = 0.8;  // |F| at which the robot drives at max_speed
+  double force_for_full_speed = 0.4;  // |F| at which the robot drives at max_speed
   double min_force = 0.05;            // below it, the field gives no direction
   double repeller_period_s = 15.0;    // rule 6
   double goal_tolerance_m = 0.35;
