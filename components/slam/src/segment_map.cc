@@ -150,6 +150,18 @@ int SegmentMap::Insert(const Segment& s, int anchor_keyframe) {
   return target;
 }
 
+bool SegmentMap::Covers(const Segment& s, double margin_m) const {
+  for (int id : Near(s)) {
+    const MapSegment& m = segments_[id];
+    if (!m.alive || !Compatible(m.segment, s)) continue;
+    const Eigen::Vector2d u = m.segment.direction();
+    double ta = (s.start - m.segment.start).dot(u), tb = (s.end - m.segment.start).dot(u);
+    if (ta > tb) std::swap(ta, tb);
+    if (ta >= -margin_m && tb <= m.segment.length() + margin_m) return true;
+  }
+  return false;
+}
+
 std::vector<Segment> SegmentMap::Query(const Eigen::Vector2d& center, double radius_m,
                                        int min_observations, int recent_anchor) const {
   const double c = options_.cell_size_m;

@@ -221,6 +221,7 @@ void SegmentSlam::AddKeyframe(const Pose2& pose, const ExtractionResult& extract
   keyframe_path_m_.push_back(path_m_);
   for (const Segment& s : extraction.segments) {
     const Segment w = TransformSegment(pose, s);
+    if (!map_.Covers(w, options_.novel_margin_m)) result->novel_segments.push_back(w);
     map_.Insert(w, id);
     result->new_segments.push_back(w);
   }

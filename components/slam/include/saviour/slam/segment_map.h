@@ -40,6 +40,10 @@ class SegmentMap {
   // turn absorb neighbours it now touches). Returns the id of the segment that holds it.
   int Insert(const Segment& world_segment, int anchor_keyframe);
 
+  // True iff an alive map segment compatible with `world_segment` (as for fusing) spans it to
+  // within `margin_m` at both ends, i.e. inserting it would add nothing new to the map's extent.
+  bool Covers(const Segment& world_segment, double margin_m) const;
+
   // Alive segments with some part within `radius_m` of `center` (world frame), copied.
   // With min_observations > 1, segments seen fewer times are left out unless their anchor
   // keyframe is >= recent_anchor (new walls get a chance before they are confirmed).

@@ -53,6 +53,9 @@ struct SegmentSlamOptions {
   // The adjustment aligns every valid beam (not only segment points) to the map segments.
   bool refine_all_points = true;
   double keyframe_distance_m = 0.3;
+  // A keyframe segment counts as novel (ScanResult::novel_segments) unless a map segment
+  // spans it to within this at both ends.
+  double novel_margin_m = 0.05;
   double keyframe_angle_deg = 8.0;
   double min_match_fraction = 0.1;  // else the scan is placed by odometry
   // Below this match fraction the adjustment is retried from these heading offsets.
@@ -122,8 +125,11 @@ struct ScanResult {
   bool keyframe = false;
   bool loop_closed = false;           // a closure moved the trajectory and the map this call
   std::vector<Segment> new_segments;  // world frame, added to the map by this call
-  int num_segments = 0;               // extracted from the scan
-  double match_fraction = 0.0;        // scan points matched to the map
+  // The subset of new_segments the map did not already cover (SegmentMap::Covers with
+  // novel_margin_m): what a receiver rebuilding the map from increments needs.
+  std::vector<Segment> novel_segments;
+  int num_segments = 0;         // extracted from the scan
+  double match_fraction = 0.0;  // scan points matched to the map
   double match_rms_m = 0.0;
   bool degenerate = false;  // the match left a direction to odometry (e.g. a corridor)
   StageTimings timings;
