@@ -82,3 +82,14 @@ add_dependencies(simulator_process_test saviour-sim saviour)
 saviour_test(launch_process_test SRCS launch/launch_process_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 240)
 add_dependencies(launch_process_test saviour-launch saviour-sim saviour)
+
+# The SLAM node against the simulator (tests/slam): saviour-sim, saviour-slam node and a
+# scripted driver as separate processes on real Fast DDS, domains 65-68.
+saviour_executable(slam_driver SRCS slam/slam_driver_main.cc
+                   DEPS saviour_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(slam_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+saviour_test(slam_process_test SRCS slam/slam_process_test.cc
+  DEPS saviour_test_support saviour_simulator nlohmann_json::nlohmann_json TIMEOUT 300)
+if(TARGET slam_process_test)
+  add_dependencies(slam_process_test saviour-sim saviour-slam saviour slam_driver)
+endif()

@@ -1,8 +1,10 @@
-# Segment-based 2D SLAM (pure library, no DDS) and its command-line tool.
+# Segment-based 2D SLAM: the pure library (no DDS), the thin DDS node (node/) and the
+# command-line tool saviour-slam (`run` offline on CARMEN logs, `node` live on DDS).
 saviour_library(saviour_slam
   SRCS
     src/carmen_reader.cc
     src/line_extractor.cc
+    src/odometry_buffer.cc
     src/odometry_calibrator.cc
     src/pose_graph.cc
     src/pose_refiner.cc
@@ -10,26 +12,39 @@ saviour_library(saviour_slam
     src/segment_index.cc
     src/segment_map.cc
     src/segment_slam.cc
+    src/slam_option_names.cc
     src/timing_stats.cc
     src/trajectory_metrics.cc
     src/translation_estimator.cc
     src/types.cc
   PUBLIC_DEPS Eigen3::Eigen)
 
+# The DDS side: only node/ includes generated message types.
+saviour_library(saviour_slam_node
+  SRCS node/conversion.cc node/slam_node.cc node/slam_node_options.cc
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/node
+  PUBLIC_DEPS saviour_slam saviour_dds)
+
 saviour_executable(saviour-slam
   SRCS tools/slam_main.cc
-  DEPS saviour_slam CLI11::CLI11)
+  DEPS saviour_slam_node CLI11::CLI11)
+
+saviour_test(slam_node_test
+  SRCS node/conversion_test.cc node/slam_node_options_test.cc node/slam_node_test.cc
+  DEPS saviour_slam_node)
 
 saviour_test(slam_test
   SRCS
     src/carmen_reader_test.cc
     src/line_extractor_test.cc
+    src/odometry_buffer_test.cc
     src/odometry_calibrator_test.cc
     src/pose_graph_test.cc
     src/pose_refiner_test.cc
     src/rotation_estimator_test.cc
     src/segment_map_test.cc
     src/segment_slam_test.cc
+    src/slam_option_names_test.cc
     src/translation_estimator_test.cc
   DEPS saviour_slam)
 if(TARGET slam_test)
@@ -49,3 +64,4 @@ if(SAVIOUR_BUILD_TESTS)
   set_tests_properties(saviour_slam_tool_runs_on_aces_slice PROPERTIES
     PASS_REGULAR_EXPRESSION "scans 150" TIMEOUT 60)
 endif()
+

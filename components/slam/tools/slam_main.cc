@@ -1,6 +1,10 @@
-// saviour-slam: runs the segment SLAM library over a CARMEN log and writes a TUM trajectory.
+// saviour-slam: the segment SLAM offline over a CARMEN log, or live on DDS.
 //   saviour-slam run --carmen IN.clf --out OUT.tum [--timing]
+//   saviour-slam node --robot robot1 --domain 11 --use-sim-time [--initial-pose X Y YAW]
+// `node` takes the standard node arguments too (--dds, --qos-file, --params-file,
+// -p name:=value, --log-level); its parameters are listed in components/slam/README.md.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -8,128 +12,28 @@
 #include <string>
 #include <vector>
 
+#include "saviour/dds/executor.h"
 #include "saviour/slam/carmen_reader.h"
 #include "saviour/slam/segment_slam.h"
+#include "saviour/slam/slam_option_names.h"
 #include "saviour/slam/timing_stats.h"
+#include "slam_node.h"
+#include "slam_node_options.h"
 
 namespace {
 
 using namespace saviour::slam;
 
-// Applies `name=value` overrides to the options; returns false on an unknown name.
+// Applies a `name=value` override (names: slam_option_names.h); false on an unknown name or
+// a value that is not a number.
 bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   const size_t eq = kv.find('=');
   if (eq == std::string::npos) return false;
-  const std::string k = kv.substr(0, eq);
-  const double v = std::atof(kv.c_str() + eq + 1);
-  struct Entry {
-    const char* name;
-    double* field;
-  };
-  const Entry doubles[] = {
-      {"submap_radius_m", &o->submap_radius_m},
-      {"index_cell_m", &o->index_cell_m},
-      {"laser_x_m", &o->robot_from_laser.x},
-      {"laser_y_m", &o->robot_from_laser.y},
-      {"odometry_sigma_along", &o->odometry_sigma_along},
-      {"odometry_sigma_side", &o->odometry_sigma_side},
-      {"odometry_sigma_turn", &o->odometry_sigma_turn},
-      {"odometry_sigma_floor_m", &o->odometry_sigma_floor_m},
-      {"odometry_sigma_floor_deg", &o->odometry_sigma_floor_deg},
-      {"odometry_sigma_deg_per_m", &o->odometry_sigma_deg_per_m},
-      {"refiner.match_sigma_m", &o->refiner.match_sigma_m},
-      {"refiner.full_trust_fraction", &o->refiner.full_trust_fraction},
-      {"keyframe_distance_m", &o->keyframe_distance_m},
-      {"keyframe_angle_deg", &o->keyframe_angle_deg},
-      {"min_match_fraction", &o->min_match_fraction},
-      {"retry_below_fraction", &o->retry_below_fraction},
-      {"edge_sigma_m", &o->edge_sigma_m},
-      {"edge_sigma_per_m", &o->edge_sigma_per_m},
-      {"edge_sigma_deg", &o->edge_sigma_deg},
-      {"edge_sigma_deg_per_m", &o->edge_sigma_deg_per_m},
-      {"edge_sigma_turn", &o->edge_sigma_turn},
-      {"loop_sigma_m", &o->loop_sigma_m},
-      {"loop_sigma_deg", &o->loop_sigma_deg},
-      {"loop_max_shift_per_m", &o->loop_max_shift_per_m},
-      {"loop_max_turn_deg_per_m", &o->loop_max_turn_deg_per_m},
-      {"loop_max_turn_cap_deg", &o->loop_max_turn_cap_deg},
-      {"loop_search_radius_m", &o->loop_search_radius_m},
-      {"loop_min_path_m", &o->loop_min_path_m},
-      {"loop_search_growth", &o->loop_search_growth},
-      {"loop_urgent_m", &o->loop_urgent_m},
-      {"loop_min_match_fraction", &o->loop_min_match_fraction},
-      {"loop_max_rms_m", &o->loop_max_rms_m},
-      {"loop_translation_radius_m", &o->loop_translation_radius_m},
-      {"loop_rotation_window_deg", &o->loop_rotation_window_deg},
-      {"loop_min_correction_m", &o->loop_min_correction_m},
-      {"loop_min_correction_deg", &o->loop_min_correction_deg},
-      {"line.line_distance_m", &o->line.line_distance_m},
-      {"line.min_length_m", &o->line.min_length_m},
-      {"line.max_rms_m", &o->line.max_rms_m},
-      {"line.gap_factor", &o->line.gap_factor},
-      {"line.max_range_m", &o->line.max_range_m},
-      {"line.clutter_fraction", &o->line.clutter_fraction},
-      {"rotation.search_window_deg", &o->rotation.search_window_deg},
-      {"rotation.prior_sigma_deg", &o->rotation.prior_sigma_deg},
-      {"rotation.proximity_scale_m", &o->rotation.proximity_scale_m},
-      {"translation.search_radius_m", &o->translation.search_radius_m},
-      {"refiner.final_distance_m", &o->refiner.final_distance_m},
-      {"refiner.initial_distance_m", &o->refiner.initial_distance_m},
-      {"refiner.huber_m", &o->refiner.huber_m},
-      {"refiner.off_segment_weight", &o->refiner.off_segment_weight},
-      {"refiner.range_weight_scale_m", &o->refiner.range_weight_scale_m},
-      {"refiner.angle_tolerance_deg", &o->refiner.angle_tolerance_deg},
-      {"refiner.degenerate_ratio", &o->refiner.degenerate_ratio},
-      {"map.fuse_angle_deg", &o->map.fuse_angle_deg},
-      {"map.fuse_distance_m", &o->map.fuse_distance_m},
-      {"map.fuse_gap_m", &o->map.fuse_gap_m},
-      {"map.max_fused_weight", &o->map.max_fused_weight},
-  };
-  for (const Entry& e : doubles) {
-    if (k == e.name) {
-      *e.field = v;
-      return true;
-    }
-  }
-  const struct {
-    const char* name;
-    int* field;
-  } ints[] = {{"loop_every_keyframes", &o->loop_every_keyframes},
-              {"loop_min_keyframe_gap", &o->loop_min_keyframe_gap},
-              {"loop_window_keyframes", &o->loop_window_keyframes},
-              {"loop_candidates_per_try", &o->loop_candidates_per_try},
-              {"loop_local_margin_keyframes", &o->loop_local_margin_keyframes},
-              {"loop_optimize_every_keyframes", &o->loop_optimize_every_keyframes},
-              {"recent_keyframes", &o->recent_keyframes},
-              {"map_min_observations", &o->map_min_observations},
-              {"map_confirm_keyframes", &o->map_confirm_keyframes},
-              {"refiner.iterations", &o->refiner.iterations},
-              {"graph.max_iterations", &o->graph.max_iterations},
-              {"line.min_points", &o->line.min_points},
-              {"line.clutter_min_points", &o->line.clutter_min_points}};
-  for (const auto& e : ints) {
-    if (k == e.name) {
-      *e.field = static_cast<int>(v);
-      return true;
-    }
-  }
-  if (k == "refine_all_points") {
-    o->refine_all_points = v != 0.0;
-    return true;
-  }
-  if (k == "use_motion_prior") {
-    o->use_motion_prior = v != 0.0;
-    return true;
-  }
-  if (k == "loop_local_optimization") {
-    o->loop_local_optimization = v != 0.0;
-    return true;
-  }
-  if (k == "calibrate_odometry") {
-    o->calibrate_odometry = v != 0.0;
-    return true;
-  }
-  return false;
+  const std::string value = kv.substr(eq + 1);
+  char* end = nullptr;
+  const double v = std::strtod(value.c_str(), &end);
+  if (value.empty() || *end != '\0') return false;
+  return SetSlamOption(kv.substr(0, eq), v, o);
 }
 
 int Run(const std::string& carmen_path, const std::string& out_path, bool timing, bool loop_closure,
@@ -194,6 +98,64 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
   return 0;
 }
 
+// `node`: SlamNode on DDS until SIGINT/SIGTERM; prints the counters on exit.
+int RunNode(const char* argv0, const std::string& robot, const std::vector<double>& initial_pose,
+            const std::vector<std::string>& extras) {
+  for (const auto& e : extras) {
+    if (e == "--namespace") {
+      std::cerr << "error: --namespace does not apply to the SLAM node: its topics are in "
+                << "/<robot>; use --robot\n";
+      return 2;
+    }
+  }
+  std::vector<const char*> node_argv{argv0};
+  for (const auto& e : extras) node_argv.push_back(e.c_str());
+  saviour::dds::NodeOptions defaults;
+  defaults.name = "slam";
+  auto node_options = saviour::dds::ParseNodeArguments(static_cast<int>(node_argv.size()),
+                                                       node_argv.data(), defaults);
+  if (!node_options.ok()) {
+    std::cerr << "error: " << node_options.status().message() << "\n";
+    return 2;
+  }
+  SlamNodeOptions defaults_slam;
+  defaults_slam.robot_id = robot;
+  for (double v : initial_pose) {
+    if (!std::isfinite(v)) {
+      std::cerr << "error: --initial-pose needs three finite numbers: x y yaw\n";
+      return 2;
+    }
+  }
+  if (initial_pose.size() == 3) {
+    defaults_slam.map_from_odom = Pose2(initial_pose[0], initial_pose[1], initial_pose[2]);
+  }
+  auto options = SlamNodeOptionsFromParameters(node_options.value().parameters, defaults_slam);
+  if (!options.ok()) {
+    std::cerr << "error: " << options.status().message() << "\n";
+    return 2;
+  }
+  options.value().node = std::move(node_options).value();
+  auto node = SlamNode::Create(options.value());
+  if (!node.ok()) {
+    std::cerr << "error: " << node.status().message() << "\n";
+    return 1;
+  }
+  std::printf("slam node for %s on domain %d%s, initial pose (%.3f, %.3f, %.3f)\n", robot.c_str(),
+              node.value()->node().domain_id(),
+              node.value()->node().use_sim_time() ? " (sim time)" : "",
+              options.value().map_from_odom.x, options.value().map_from_odom.y,
+              options.value().map_from_odom.theta);
+  std::fflush(stdout);
+  node.value()->node().executor().Spin();
+  node.value()->PublishSegmentMap();
+  std::printf("%s", node.value()->Summary().c_str());
+  std::vector<double> totals;
+  for (const StageTimings& t : node.value()->slam().timings()) totals.push_back(t.total_ms);
+  std::printf("time_per_scan_median_ms %.4f\ntime_per_scan_p99_ms %.4f\n", Quantile(totals, 0.5),
+              Quantile(totals, 0.99));
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -209,6 +171,23 @@ int main(int argc, char** argv) {
   run->add_flag("--online", online, "write the poses as estimated online (no later corrections)");
   std::vector<std::string> overrides;
   run->add_option("--set", overrides, "override an option, e.g. --set submap_radius_m=12");
+
+  CLI::App* node = app.add_subcommand("node", "Run SLAM for one robot on DDS");
+  std::string robot;
+  std::vector<double> initial_pose;
+  node->add_option("--robot", robot, "Robot id: topics /<robot>/scan, /<robot>/odom, ...")
+      ->required();
+  node->add_option("--initial-pose", initial_pose,
+                   "The robot's start pose in the map frame: x y yaw (m, m, rad); default 0 0 0")
+      ->expected(3);
+  node->allow_extras();
+  node->footer(
+      "Node arguments: --domain D --use-sim-time --dds VENDOR --qos-file F --params-file F\n"
+      "-p name:=value --log-level L. Parameters (-p): expected_beams, max_nan_fraction,\n"
+      "segment_map_period_s, trajectory_period_s, ... and every SLAM option of --set\n"
+      "(components/slam/README.md).");
+
   CLI11_PARSE(app, argc, argv);
+  if (*node) return RunNode(argv[0], robot, initial_pose, node->remaining());
   return Run(carmen, out, timing, !no_loop, online, overrides);
 }
