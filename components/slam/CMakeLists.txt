@@ -65,3 +65,18 @@ if(SAVIOUR_BUILD_TESTS)
     PASS_REGULAR_EXPRESSION "scans 150" TIMEOUT 60)
 endif()
 
+# Optional benchmark: the PCL ICP chain the issue compares against (docs/PERFORMANCE.md).
+# Needs libpcl-dev (`scripts/setup --with-pcl`); the normal build does not.
+if(SAVIOUR_BUILD_BENCHMARKS)
+  find_package(PCL 1.10 QUIET COMPONENTS common kdtree search registration)
+  if(PCL_FOUND)
+    saviour_executable(slam_icp_baseline SRCS benchmark/icp_baseline_main.cc
+                       DEPS saviour_slam CLI11::CLI11 ${PCL_LIBRARIES})
+    target_include_directories(slam_icp_baseline SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+    target_compile_definitions(slam_icp_baseline PRIVATE ${PCL_DEFINITIONS})
+    # GCC 12 flags Eigen's umeyama (inlined from PCL's ICP) with a false -Warray-bounds.
+    target_compile_options(slam_icp_baseline PRIVATE -Wno-array-bounds)
+  else()
+    message(STATUS "PCL not found: slam_icp_baseline (ICP benchmark baseline) is not built")
+  endif()
+endif()
