@@ -104,6 +104,18 @@ TEST(SlamProcessTest, OfficeMapLiesOnTheTrueWallsAndThePoseFollowsGroundTruth) {
   EXPECT_EQ(r["sequence_errors"].get<int>(), 0);
   EXPECT_EQ(r["segment_map_last_sequence_number"].get<int>(), r["map_segment_messages"].get<int>());
 
+  // A late joiner (the topic tool, started only now) gets the full map: transient-local state.
+  auto echo = RunProcess({kSaviour, "topic", "echo", "/robot1/segment_map", "--domain", "66",
+                          "--count", "1", "--json", "--timeout", "30"},
+                         60s);
+  ASSERT_EQ(echo.exit_code, 0) << echo.err;
+  const auto late = nlohmann::json::parse(echo.out.substr(0, echo.out.find('\n')));
+  EXPECT_EQ(late["robot_id"], "robot1");
+  EXPECT_EQ(late["header"]["frame_id"], "map");
+  EXPECT_GE(late["last_sequence_number"].get<int>(),
+            r["segment_map_last_sequence_number"].get<int>());
+  EXPECT_EQ(late["segments"].size(), r["segments"].size());
+
   slam.Signal(SIGTERM);
   ASSERT_EQ(slam.Wait(30s), 0) << slam.err();
   EXPECT_NE(slam.out().find("scans_processed "), std::string::npos) << slam.out();
@@ -126,21 +138,21 @@ TEST(SlamProcessTest, GarbageScansAreCountedAndTheNodeKeepsRunning) {
       "{angle_min: -1.5707964, angle_max: 1.5707964, angle_increment: 0.017453292, "
       "range_min: 0.1, range_max: 20.0, ranges: ";
   for (const std::string& ranges : {nan_ranges + "]}", max_ranges + "]}"}) {
-    auto pub = RunProcess(
-        {kSaviour, "topic", "pub", "/robot1/scan", "sensor_msgs/msg/LaserScan", header + ranges,
-         "--qos", "sensor_data", "--rate", "5", "--count", "10", "--domain", "67"},
-        60s);
+    auto pub = RunProcess({kSaviour, "topic", "pub", "/robot1/scan", "sensor_msgs/msg/LaserScan",
+                           header + ranges, "--qos", "sensor_data", "--rate", "5", "--count", "10",
+                           "--wait-matched", "1", "--domain", "67"},
+                          60s);
     ASSERT_EQ(pub.exit_code, 0) << pub.err;
   }
   // Wrong beam count: three ranges for a 181-beam geometry.
   auto pub = RunProcess({kSaviour, "topic", "pub", "/robot1/scan", "sensor_msgs/msg/LaserScan",
                          header + "[1.0, 2.0, 3.0]}", "--qos", "sensor_data", "--rate", "5",
-                         "--count", "10", "--domain", "67"},
+                         "--count", "10", "--wait-matched", "1", "--domain", "67"},
                         60s);
   ASSERT_EQ(pub.exit_code, 0) << pub.err;
   slam.Signal(SIGTERM);
   ASSERT_EQ(slam.Wait(30s), 0) << slam.err();
-  // Some of the first samples may go out before discovery completes: at least one of each.
+  // Best effort: a sample may still be lost right after matching, so at least one of each.
   auto count = [&](const std::string& key) {
     const size_t at = slam.out().find(key + " ");
     return at == std::string::npos ? -1 : std::stoi(slam.out().substr(at + key.size() + 1));
