@@ -84,7 +84,8 @@ saviour_test(launch_process_test SRCS launch/launch_process_test.cc
 add_dependencies(launch_process_test saviour-launch saviour-sim saviour)
 
 # The SLAM node against the simulator (tests/slam): saviour-sim, saviour-slam node and a
-# scripted driver as separate processes on real Fast DDS, domains 65-68.
+# scripted driver as separate processes on real Fast DDS (once the node on Cyclone DDS),
+# domains 65-70.
 saviour_executable(slam_driver SRCS slam/slam_driver_main.cc
                    DEPS saviour_dds CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(slam_driver PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)

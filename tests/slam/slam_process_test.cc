@@ -1,7 +1,7 @@
 // The SLAM node as a real process on real Fast DDS, against the simulator: `saviour sim run`
 // plays the office world, `saviour slam node` maps it, and slam_driver steers the robot along
 // a scripted route on ground truth (navigation does not exist yet) and scores the SLAM pose.
-// Domains 65-67 (this suite's range is 65-74).
+// Domains 65-70 (this suite's range is 65-74).
 #include <gtest/gtest.h>
 
 #include <csignal>
@@ -120,6 +120,38 @@ TEST(SlamProcessTest, OfficeMapLiesOnTheTrueWallsAndThePoseFollowsGroundTruth) {
   ASSERT_EQ(slam.Wait(30s), 0) << slam.err();
   EXPECT_NE(slam.out().find("scans_processed "), std::string::npos) << slam.out();
   std::cout << slam.out();
+  sim.Signal(SIGTERM);
+  EXPECT_EQ(sim.Wait(30s), 0) << sim.err();
+}
+
+// The node on Cyclone DDS against the simulator and driver on Fast DDS (the two interoperate,
+// docs/VENDORS.md): a short corridor drive, the same map and pose criteria.
+TEST(SlamProcessTest, CycloneNodeMapsTheCorridorOfAFastDdsSimulator) {
+  auto world = saviour::simulator::LoadWorldFile(kOffice);
+  ASSERT_TRUE(world.ok()) << world.status().message();
+  Subprocess sim({kSaviour, "sim", "run", "--world", kOffice, "--robots", "1", "--domain-base",
+                  "69", "--real-time-factor", "2", "--duration", "600", "-p",
+                  "camera_enabled:=false"});
+  ASSERT_TRUE(sim.WaitForOutput("running", 30s)) << sim.err();
+  Subprocess slam({kSaviour, "slam", "node", "--robot", "robot1", "--domain", "70", "--dds",
+                   "cyclonedds", "--use-sim-time", "--initial-pose", "1.2", "14.4", "0", "-p",
+                   "segment_map_period_s:=1"});
+  ASSERT_TRUE(slam.WaitForOutput("slam node for robot1", 30s)) << slam.err();
+  auto driver = RunProcess({kDriver, "--station-domain", "69", "--robot-domain", "70", "--route",
+                            "5,15 12,15", "--timeout", "120"},
+                           180s);
+  ASSERT_FALSE(driver.out.empty()) << driver.err;
+  const auto r = nlohmann::json::parse(driver.out.substr(0, driver.out.find('\n')));
+  ASSERT_EQ(driver.exit_code, 0) << driver.out << "\n" << driver.err;
+  EXPECT_GT(r["scored_poses"].get<int>(), 100);
+  EXPECT_LT(r["pose_error_max_m"].get<double>(), 0.15);
+  EXPECT_EQ(r["sequence_errors"].get<int>(), 0);
+  double total_m = 0.0;
+  std::string off;
+  EXPECT_GE(FractionOnWalls(r["segments"], world.value(), 0.1, &total_m, &off), 0.90) << off;
+  EXPECT_GT(total_m, 20.0);
+  slam.Signal(SIGTERM);
+  EXPECT_EQ(slam.Wait(30s), 0) << slam.err();
   sim.Signal(SIGTERM);
   EXPECT_EQ(sim.Wait(30s), 0) << sim.err();
 }
