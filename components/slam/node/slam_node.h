@@ -9,6 +9,8 @@
 #include <array>
 #include <chrono>
 #include <deque>
+#include <limits>
+#include <map>
 #include <memory>
 #include <string>
 
