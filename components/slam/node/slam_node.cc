@@ -6,13 +6,14 @@
 namespace saviour::slam {
 namespace {
 
-std::chrono::nanoseconds Period(double s) {
+std::chrono::nanoseconds Period(double s) {  // for the warning rate limit
   return std::chrono::nanoseconds(static_cast<int64_t>(s * 1e9));
 }
 
 }  // namespace
 
-SlamNode::SlamNode(const SlamNodeOptions& options) : options_(options), slam_(options.slam) {}
+SlamNode::SlamNode(const SlamNodeOptions& options)
+    : options_(options), slam_(std::make_unique<SegmentSlam>(options.slam)) {}
 
 Result<std::unique_ptr<SlamNode>> SlamNode::Create(const SlamNodeOptions& options) {
   std::unique_ptr<SlamNode> node(new SlamNode(options));
@@ -59,11 +60,6 @@ Status SlamNode::Init() {
   if (!odom.ok()) return odom.status();
   odom_sub_ = odom.value();
 
-  segment_map_timer_ = node_->CreateTimer(Period(options_.segment_map_period_s), [this] {
-    if (map_changed_) PublishSegmentMap();
-  });
-  trajectory_timer_ =
-      node_->CreateTimer(Period(options_.trajectory_period_s), [this] { PublishTrajectory(); });
   return Status();
 }
 
@@ -97,7 +93,11 @@ void SlamNode::OnOdometry(const nav_msgs::msg::Odometry& msg) {
     Problem("bad odometry", detail);
     return;
   }
-  const double t = static_cast<double>(StampToNs(msg.header().stamp())) * 1e-9;
+  const int64_t stamp_ns = StampToNs(msg.header().stamp());
+  const double t = static_cast<double>(stamp_ns) * 1e-9;
+  if (!odometry_.empty() && t < odometry_.newest_time_s() - options_.time_jump_s) {
+    Restart("odometry", odometry_.newest_time_s(), t, stamp_ns);
+  }
   if (!odometry_.Add(t, pose)) {
     ++counters_.odometry_rejected;
     Problem("odometry out of order", "stamp " + std::to_string(t) + " s is not after " +
@@ -119,7 +119,13 @@ void SlamNode::OnScan(const sensor_msgs::msg::LaserScan& msg) {
     Problem(std::string("bad scan: ") + ScanProblemName(problem), detail);
     return;
   }
-  const int64_t newest = pending_.empty() ? last_scan_ns_ : pending_.back().stamp_ns;
+  int64_t newest = pending_.empty() ? last_scan_ns_ : pending_.back().stamp_ns;
+  if (newest != std::numeric_limits<int64_t>::min() &&
+      static_cast<double>(newest - pending.stamp_ns) * 1e-9 > options_.time_jump_s) {
+    Restart("scan", static_cast<double>(newest) * 1e-9,
+            static_cast<double>(pending.stamp_ns) * 1e-9, pending.stamp_ns);
+    newest = std::numeric_limits<int64_t>::min();
+  }
   if (pending.stamp_ns <= newest) {
     ++counters_.scans_out_of_order;
     Problem("scan out of order",
@@ -165,7 +171,7 @@ void SlamNode::ProcessPending() {
 
 void SlamNode::Process(const PendingScan& pending, const Pose2& odometry_pose) {
   const double t = static_cast<double>(pending.stamp_ns) * 1e-9;
-  const ScanResult r = slam_.AddScan(pending.scan, options_.map_from_odom * odometry_pose, t);
+  const ScanResult r = slam_->AddScan(pending.scan, options_.map_from_odom * odometry_pose, t);
   ++counters_.scans_processed;
   if (r.matched) ++counters_.scans_matched;
   last_pose_ = r.pose;
@@ -190,24 +196,49 @@ void SlamNode::Process(const PendingScan& pending, const Pose2& odometry_pose) {
     // The map moved: segments sent before no longer fit; the snapshot replaces them.
     PublishSegmentMap();
   }
+  auto due = [&](int64_t last_ns, double period_s) {
+    return last_ns == std::numeric_limits<int64_t>::min() ||
+           static_cast<double>(pending.stamp_ns - last_ns) * 1e-9 >= period_s;
+  };
+  if (map_changed_ && due(last_map_publish_ns_, options_.segment_map_period_s)) {
+    PublishSegmentMap();
+  }
+  if (due(last_trajectory_ns_, options_.trajectory_period_s)) PublishTrajectory();
+}
+
+void SlamNode::Restart(const char* what, double from_s, double to_s, int64_t stamp_ns) {
+  ++counters_.restarts;
+  node_->logger().Warn(
+      "{} time went back from {:.3f} s to {:.3f} s (simulator restarted?): starting a new map",
+      what, from_s, to_s);
+  slam_ = std::make_unique<SegmentSlam>(options_.slam);
+  odometry_.Clear();
+  pending_.clear();
+  last_scan_ns_ = std::numeric_limits<int64_t>::min();
+  have_pose_ = false;
+  last_trajectory_ns_ = std::numeric_limits<int64_t>::min();
+  last_pose_ns_ = stamp_ns;
+  PublishSegmentMap();  // empty, with the sequence number so far: receivers drop the old map
 }
 
 void SlamNode::PublishSegmentMap() {
   Report(segment_map_pub_->Publish(ToSegmentMap(options_.robot_id, counters_.map_segment_messages,
-                                                last_pose_ns_, slam_.map())),
+                                                last_pose_ns_, slam_->map())),
          "segment_map");
   ++counters_.segment_maps_published;
   map_changed_ = false;
+  last_map_publish_ns_ = last_pose_ns_;
 }
 
 void SlamNode::PublishTrajectory() {
   if (!have_pose_) return;
   const nav_msgs::msg::Path path =
-      ToPath(slam_.Trajectory(), last_pose_ns_, options_.trajectory_min_spacing_m);
+      ToPath(slam_->Trajectory(), last_pose_ns_, options_.trajectory_min_spacing_m);
   Report(trajectory_pub_->Publish(path), "trajectory");
   Report(markers_pub_->Publish(
-             ToMarkers(options_.robot_id, last_pose_ns_, slam_.map(), last_pose_, path)),
+             ToMarkers(options_.robot_id, last_pose_ns_, slam_->map(), last_pose_, path)),
          "slam/markers");
+  last_trajectory_ns_ = last_pose_ns_;
 }
 
 std::string SlamNode::Summary() const {
@@ -224,8 +255,8 @@ std::string SlamNode::Summary() const {
       << "\nodometry_rejected " << c.odometry_rejected << "\nmap_segment_messages "
       << c.map_segment_messages << "\nmap_segments_sent " << c.map_segments_sent
       << "\nsegment_maps_published " << c.segment_maps_published << "\nmap_segments "
-      << slam_.map().alive_count() << "\nkeyframes " << slam_.num_keyframes() << "\nloop_closures "
-      << slam_.num_loop_closures() << "\n";
+      << slam_->map().alive_count() << "\nkeyframes " << slam_->num_keyframes()
+      << "\nloop_closures " << slam_->num_loop_closures() << "\nrestarts " << c.restarts << "\n";
   return out.str();
 }
 

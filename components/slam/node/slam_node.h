@@ -2,6 +2,8 @@
 // each scan the odometry pose at its stamp (OdometryBuffer), and publishes the corrected pose
 // (PoseStamped and Odometry in "map"), the new map segments (MapSegment, sequenced), the full
 // segment map (SegmentMap, transient-local), the trajectory (Path) and markers for viewers.
+// Periodic outputs follow the scans' stamps (data time), not a timer, so they need no clock
+// and keep going across a simulator restart, which starts a new map (time went back).
 // Every callback runs on the node's executor thread; not thread-safe otherwise.
 #ifndef SAVIOUR_SLAM_NODE_SLAM_NODE_H_
 #define SAVIOUR_SLAM_NODE_SLAM_NODE_H_
@@ -38,16 +40,17 @@ struct SlamNodeCounters {
   int map_segments_sent = 0;          // segments in those messages
   int segment_maps_published = 0;
   int loop_closures = 0;
+  int restarts = 0;  // time went back by more than time_jump_s: a new map was started
 };
 
 class SlamNode {
  public:
-  // Creates the DDS node (namespace /<robot_id>), its subscriptions, publishers and timers.
+  // Creates the DDS node (namespace /<robot_id>), its subscriptions and publishers.
   static Result<std::unique_ptr<SlamNode>> Create(const SlamNodeOptions& options);
 
   dds::Node& node() { return *node_; }
   const SlamNodeCounters& counters() const { return counters_; }
-  const SegmentSlam& slam() const { return slam_; }
+  const SegmentSlam& slam() const { return *slam_; }
 
   // Publishes the segment map now (the final map before exit, or on request).
   void PublishSegmentMap();
@@ -67,6 +70,10 @@ class SlamNode {
   void ProcessPending();
   void Process(const PendingScan& scan, const Pose2& odometry_pose);
   void PublishTrajectory();
+  // Drops the map, the odometry and the waiting scans and starts over, after `what`'s time
+  // went from `from_s` back to `to_s`; publishes the (empty) segment map so receivers drop
+  // theirs.
+  void Restart(const char* what, double from_s, double to_s, int64_t stamp_ns);
   // Counts a problem and logs it at most once per warn_period_s per kind, with the count
   // since the last warning.
   void Problem(const std::string& kind, const std::string& detail);
@@ -74,7 +81,7 @@ class SlamNode {
 
   SlamNodeOptions options_;
   std::unique_ptr<dds::Node> node_;
-  SegmentSlam slam_;
+  std::unique_ptr<SegmentSlam> slam_;
   OdometryBuffer odometry_;
   std::deque<PendingScan> pending_;
   geometry_msgs::msg::Twist last_twist_;
@@ -83,6 +90,8 @@ class SlamNode {
   Pose2 last_pose_;
   bool have_pose_ = false;
   bool map_changed_ = false;
+  int64_t last_map_publish_ns_ = std::numeric_limits<int64_t>::min();
+  int64_t last_trajectory_ns_ = std::numeric_limits<int64_t>::min();
   SlamNodeCounters counters_;
   struct WarnState {
     std::chrono::steady_clock::time_point last;
@@ -99,7 +108,6 @@ class SlamNode {
   std::shared_ptr<dds::Publisher<saviour_msgs::msg::SegmentMap>> segment_map_pub_;
   std::shared_ptr<dds::Publisher<nav_msgs::msg::Path>> trajectory_pub_;
   std::shared_ptr<dds::Publisher<visualization_msgs::msg::MarkerArray>> markers_pub_;
-  std::shared_ptr<dds::Timer> segment_map_timer_, trajectory_timer_;
 };
 
 }  // namespace saviour::slam

@@ -41,6 +41,7 @@ Result<SlamNodeOptions> SlamNodeOptionsFromParameters(const dds::Parameters& par
   number("warn_period_s", &o.warn_period_s, 0.0);
   number("odometry_wait_s", &o.odometry_wait_s, 0.0);
   integer("max_pending_scans", &o.max_pending_scans, 1);
+  number("time_jump_s", &o.time_jump_s, 0.0);
 
   for (const auto& [name, value] : parameters.values()) {
     if (name == "use_sim_time") continue;
@@ -50,11 +51,12 @@ Result<SlamNodeOptions> SlamNodeOptionsFromParameters(const dds::Parameters& par
     }
     OptionKind kind;
     if (!SlamOptionKind(name, &kind)) {
-      return Status::Error("unknown SLAM parameter '" + name +
-                           "' (node parameters: expected_beams, max_nan_fraction, "
-                           "segment_map_period_s, trajectory_period_s, trajectory_min_spacing_m, "
-                           "warn_period_s, odometry_wait_s, max_pending_scans; SLAM options: "
-                           "components/slam/README.md)");
+      return Status::Error(
+          "unknown SLAM parameter '" + name +
+          "' (node parameters: expected_beams, max_nan_fraction, "
+          "segment_map_period_s, trajectory_period_s, trajectory_min_spacing_m, "
+          "warn_period_s, odometry_wait_s, max_pending_scans, time_jump_s; SLAM options: "
+          "components/slam/README.md)");
     }
     double v = 0.0;
     if (kind == OptionKind::kFlag) {

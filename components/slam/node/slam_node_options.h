@@ -16,15 +16,21 @@ struct SlamNodeOptions {
   std::string robot_id = "robot1";  // topics live in /<robot_id>
   Pose2 map_from_odom;              // the robot's start pose in the map (--initial-pose)
   SegmentSlamOptions slam = CreateSegmentSlamOptions();
-  ScanCheckOptions scan_check;        // expected_beams, max_nan_fraction
-  double segment_map_period_s = 5.0;  // SegmentMap snapshot (also after every loop closure)
-  double trajectory_period_s = 1.0;   // Path and MarkerArray
+  ScanCheckOptions scan_check;  // expected_beams, max_nan_fraction
+  // Periods in the scans' time: SegmentMap snapshot while the map changes (also after every
+  // loop closure), Path and MarkerArray.
+  double segment_map_period_s = 5.0;
+  double trajectory_period_s = 1.0;
   double trajectory_min_spacing_m = 0.1;
   double warn_period_s = 5.0;  // at most one warning per problem kind per this (wall time)
   // A scan waits for odometry at its stamp until odometry this much newer than it would be
   // needed, or until max_pending_scans are waiting; then it is dropped (counted).
   double odometry_wait_s = 1.0;
   int max_pending_scans = 20;
+  // A scan or odometry stamp this far before the newest one seen means time went back (a
+  // simulator restart): the node starts a new map. Smaller steps back are out-of-order
+  // samples and are dropped.
+  double time_jump_s = 1.0;
   dds::NodeOptions node;  // name, namespace, domain, backend, QoS, sim time
 };
 

@@ -132,7 +132,7 @@ TEST_F(SlamNodeTest, DrivesThroughARoomAndPublishesPoseSegmentsAndMap) {
   SlamNodeOptions options;
   const Pose2 start(1.5, 1.5, 0.2);
   options.map_from_odom = start;
-  options.trajectory_period_s = 0.02;  // wall time here (no --use-sim-time)
+  options.trajectory_period_s = 0.2;  // in scan time: every other scan
   Start(options);
   const std::vector<Wall> walls = LRoom();
   std::mt19937 rng(42);
@@ -276,6 +276,44 @@ TEST_F(SlamNodeTest, AScanWaitsForOdometryAtItsStampAndGetsTheInterpolatedPose) 
   ASSERT_TRUE(executor_.SpinUntil([&] { return poses_.size() == 2; }, 10s));
   EXPECT_NEAR(poses_.back().pose().position().x(), 0.05, 0.01);
   EXPECT_EQ(StampToNs(poses_.back().header().stamp()), 1'050'000'000);
+}
+
+// A simulator restart sends time back to zero: the node starts a new map (announced with an
+// empty SegmentMap) instead of refusing every later sample as out of order.
+TEST_F(SlamNodeTest, TimeGoingBackStartsANewMap) {
+  SlamNodeOptions options;
+  options.segment_map_period_s = 0.5;
+  Start(options);
+  const std::vector<Wall> walls = testing::Room(-3, -2, 5, 3);
+  std::mt19937 rng(11);
+  auto drive = [&](int64_t t0_ns, int steps) {
+    for (int i = 0; i < steps; ++i) {
+      const int64_t stamp = t0_ns + i * 100'000'000LL;
+      const Pose2 pose(0.05 * i, 0.0, 0.0);
+      ASSERT_TRUE(odom_pub_->Publish(OdomMessage(pose, stamp)).ok());
+      ASSERT_TRUE(
+          scan_pub_->Publish(ScanMessage(Cast(walls, pose, 181, 0.01, &rng, 20.0), stamp)).ok());
+      const size_t want = poses_.size() + 1;
+      ASSERT_TRUE(executor_.SpinUntil([&] { return poses_.size() == want; }, 10s)) << i;
+    }
+  };
+  drive(30'000'000'000, 20);  // 30 s .. 31.9 s
+  ASSERT_TRUE(executor_.SpinUntil([&] { return !maps_.empty(); }, 10s));
+  EXPECT_GT(maps_.back().segments().size(), 0u);
+  const uint32_t sequence_before = slam_->counters().map_segment_messages;
+  drive(100'000'000, 20);  // restarted: 0.1 s .. 2.0 s
+  EXPECT_EQ(slam_->counters().restarts, 1);
+  EXPECT_EQ(slam_->counters().scans_processed, 40);
+  EXPECT_EQ(slam_->counters().scans_out_of_order, 0);
+  // The empty announcement, then a new map that grows again; sequence numbers keep counting.
+  ASSERT_TRUE(executor_.SpinUntil(
+      [&] { return maps_.size() >= 2 && maps_.back().segments().size() > 0; }, 10s));
+  bool saw_empty = false;
+  for (const auto& m : maps_) saw_empty |= m.segments().empty();
+  EXPECT_TRUE(saw_empty);
+  EXPECT_GT(slam_->counters().map_segment_messages, sequence_before);
+  EXPECT_NEAR(poses_.back().pose().position().x(), 0.05 * 19, 0.05);
+  EXPECT_LT(StampToNs(poses_.back().header().stamp()), 3'000'000'000);
 }
 
 }  // namespace
