@@ -150,6 +150,16 @@ TEST(SlamProcessTest, CycloneNodeMapsTheCorridorOfAFastDdsSimulator) {
   std::string off;
   EXPECT_GE(FractionOnWalls(r["segments"], world.value(), 0.1, &total_m, &off), 0.90) << off;
   EXPECT_GT(total_m, 20.0);
+  // Every output under its ROS name and type (docs/TOPICS.md), seen from a Fast DDS tool.
+  auto list = RunProcess({kSaviour, "topic", "list", "-t", "--domain", "70"}, 30s);
+  for (const char* topic :
+       {"/robot1/pose [geometry_msgs/msg/PoseStamped]", "/robot1/slam/odom [nav_msgs/msg/Odometry]",
+        "/robot1/map_segments [saviour_msgs/msg/MapSegment]",
+        "/robot1/segment_map [saviour_msgs/msg/SegmentMap]",
+        "/robot1/trajectory [nav_msgs/msg/Path]",
+        "/robot1/slam/markers [visualization_msgs/msg/MarkerArray]"}) {
+    EXPECT_NE(list.out.find(topic), std::string::npos) << topic << " in\n" << list.out;
+  }
   slam.Signal(SIGTERM);
   EXPECT_EQ(slam.Wait(30s), 0) << slam.err();
   sim.Signal(SIGTERM);
