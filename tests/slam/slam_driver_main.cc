@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "saviour/dds/generated_types.h"
+#include "saviour/dds/message_conversions.h"
 #include "saviour/dds/node.h"
 
 namespace {
@@ -29,16 +30,16 @@ struct Pose {
   double x = 0, y = 0, yaw = 0;
 };
 
-double Yaw(const geometry_msgs::msg::Quaternion& q) {
-  return std::atan2(2.0 * (q.w() * q.z() + q.x() * q.y()),
-                    1.0 - 2.0 * (q.y() * q.y() + q.z() * q.z()));
-}
-
 double Wrap(double a) { return std::remainder(a, 2.0 * M_PI); }
 
-int64_t Ns(const builtin_interfaces::msg::Time& t) {
-  return static_cast<int64_t>(t.sec()) * 1'000'000'000 + t.nanosec();
+// Yaw of a ground-truth or SLAM orientation (both are unit quaternions about z).
+double Yaw(const geometry_msgs::msg::Quaternion& q) {
+  double yaw = 0.0;
+  saviour::dds::YawFromQuaternion(q, &yaw);
+  return yaw;
 }
+
+int64_t Ns(const builtin_interfaces::msg::Time& t) { return saviour::dds::StampToNs(t); }
 
 bool ParseRoute(const std::string& text, std::vector<std::pair<double, double>>* route) {
   std::stringstream in(text);

@@ -9,20 +9,18 @@
 #include <vector>
 
 #include "saviour/dds/generated_types.h"
+#include "saviour/dds/message_conversions.h"
 #include "saviour/slam/segment_map.h"
 #include "saviour/slam/segment_slam.h"
 #include "saviour/slam/types.h"
 
 namespace saviour::slam {
 
-builtin_interfaces::msg::Time StampFromNs(int64_t time_ns);
-// Nanoseconds of a stamp (sec may be negative in principle; nanosec is taken as given).
-int64_t StampToNs(const builtin_interfaces::msg::Time& stamp);
-
-geometry_msgs::msg::Quaternion QuaternionFromYaw(double yaw_rad);
-// Yaw of a rotation about z (any roll/pitch is ignored). False if the quaternion is not finite
-// or far from unit length (|q| outside [0.9, 1.1]).
-bool YawFromQuaternion(const geometry_msgs::msg::Quaternion& q, double* yaw_rad);
+// Stamps and yaw: the shared helpers (saviour/dds/message_conversions.h).
+using dds::QuaternionFromYaw;
+using dds::StampFromNs;
+using dds::StampToNs;
+using dds::YawFromQuaternion;
 
 // Why a LaserScan was not handed to SLAM.
 enum class ScanProblem {

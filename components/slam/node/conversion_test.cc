@@ -29,32 +29,6 @@ Segment Seg(double x0, double y0, double x1, double y1) {
   return s;
 }
 
-TEST(SlamConversionTest, StampsRoundTripThroughNanoseconds) {
-  const auto t = StampFromNs(12'345'678'901);
-  EXPECT_EQ(t.sec(), 12);
-  EXPECT_EQ(t.nanosec(), 345'678'901u);
-  EXPECT_EQ(StampToNs(t), 12'345'678'901);
-  const auto negative = StampFromNs(-1);
-  EXPECT_EQ(negative.sec(), -1);
-  EXPECT_EQ(negative.nanosec(), 999'999'999u);
-  EXPECT_EQ(StampToNs(negative), -1);
-}
-
-TEST(SlamConversionTest, YawSurvivesTheQuaternionAndBadQuaternionsAreRefused) {
-  for (double yaw : {0.0, 0.5, -2.0, 3.1}) {
-    double back = 0.0;
-    ASSERT_TRUE(YawFromQuaternion(QuaternionFromYaw(yaw), &back));
-    EXPECT_NEAR(back, yaw, 1e-12);
-  }
-  geometry_msgs::msg::Quaternion zero;
-  zero.w(0.0);
-  double yaw = 0.0;
-  EXPECT_FALSE(YawFromQuaternion(zero, &yaw));
-  geometry_msgs::msg::Quaternion nan = QuaternionFromYaw(0.3);
-  nan.z(NAN);
-  EXPECT_FALSE(YawFromQuaternion(nan, &yaw));
-}
-
 TEST(SlamConversionTest, AGoodScanConvertsBeamForBeam) {
   sensor_msgs::msg::LaserScan msg = Scan(181, 3.0f);
   msg.ranges()[5] = 0.05f;  // below range_min: no return
