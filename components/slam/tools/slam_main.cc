@@ -62,10 +62,23 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
   SegmentSlam slam(options);
   std::vector<Pose2> online;
   int unmatched = 0;
-  for (const CarmenScan& s : scans) {
+  // The map's size at each quarter of the run: it should grow with the explored area, not
+  // with the number of scans.
+  std::vector<int> growth;
+  int inserted = 0;  // keyframe segments handed to the map (before fusion)
+  double path_m = 0.0;
+  std::vector<double> growth_path_m;
+  for (size_t i = 0; i < scans.size(); ++i) {
+    const CarmenScan& s = scans[i];
     const ScanResult r = slam.AddScan(s.scan, s.odometry_pose, s.time_s);
     if (!r.matched) ++unmatched;
+    inserted += static_cast<int>(r.new_segments.size());
+    if (i > 0) path_m += (online.back().translation() - r.pose.translation()).norm();
     online.push_back(r.pose);
+    if (4 * (i + 1) / scans.size() != 4 * i / scans.size()) {
+      growth.push_back(slam.map().alive_count());
+      growth_path_m.push_back(path_m);
+    }
   }
 
   if (!online_poses) slam.OptimizeAll();
@@ -90,6 +103,11 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
       "odometry_curvature_deg_per_m %.3f\n",
       slam.odometry_calibration().distance_scale(), slam.odometry_calibration().turn_scale(),
       RadToDeg(slam.odometry_calibration().curvature_rad_per_m()));
+  std::printf("segments_inserted %d\nmap_segments_by_quarter", inserted);
+  for (int n : growth) std::printf(" %d", n);
+  std::printf("\npath_m_by_quarter");
+  for (double m : growth_path_m) std::printf(" %.1f", m);
+  std::printf("\n");
   std::vector<double> totals;
   for (const StageTimings& t : slam.timings()) totals.push_back(t.total_ms);
   std::printf("time_per_scan_median_ms %.4f\ntime_per_scan_p99_ms %.4f\n", Quantile(totals, 0.5),
