@@ -94,3 +94,8 @@ saviour_test(slam_process_test SRCS slam/slam_process_test.cc
 if(TARGET slam_process_test)
   add_dependencies(slam_process_test saviour-sim saviour-slam saviour slam_driver)
 endif()
+
+# Navigation in the simulator: simulator + SLAM + navigation processes, orders from the CLI.
+saviour_test(navigation_process_test SRCS navigation/navigation_process_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(navigation_process_test saviour-sim saviour-navigation saviour-slam saviour)
