@@ -1,0 +1,15 @@
+# components/bag: MCAP record and replay. The library (MCAP writer/reader, no DDS) is pure;
+# node/ is the DDS side: schemas from the type registry, recorder, player, and saviour-bag.
+find_path(ZSTD_INCLUDE_DIR zstd.h REQUIRED)
+find_library(ZSTD_LIBRARY zstd REQUIRED)
+find_path(LZ4_INCLUDE_DIR lz4frame.h REQUIRED)
+find_library(LZ4_LIBRARY lz4 REQUIRED)
+find_package(ZLIB REQUIRED)
+
+saviour_library(saviour_bag
+  SRCS src/mcap_writer.cc src/mcap_reader.cc
+  DEPS ${ZSTD_LIBRARY} ${LZ4_LIBRARY} ZLIB::ZLIB
+  PUBLIC_DEPS saviour_dds_api)
+target_include_directories(saviour_bag PRIVATE ${ZSTD_INCLUDE_DIR} ${LZ4_INCLUDE_DIR})
+
+saviour_test(bag_unit_test SRCS src/mcap_test.cc DEPS saviour_bag)
