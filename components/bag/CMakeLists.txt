@@ -13,3 +13,18 @@ saviour_library(saviour_bag
 target_include_directories(saviour_bag PRIVATE ${ZSTD_INCLUDE_DIR} ${LZ4_INCLUDE_DIR})
 
 saviour_test(bag_unit_test SRCS src/mcap_test.cc DEPS saviour_bag)
+
+# The DDS side: schemas from the type registry, recorder, player, CARMEN conversion.
+saviour_library(saviour_bag_node
+  SRCS node/schemas.cc node/qos_metadata.cc node/recorder.cc node/player.cc
+       node/carmen_convert.cc
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/node
+  PUBLIC_DEPS saviour_bag saviour_dds_registry saviour_idl_model saviour_slam)
+saviour_executable(saviour-bag SRCS node/bag_main.cc DEPS saviour_bag_node CLI11::CLI11)
+
+saviour_test(bag_node_test SRCS node/schemas_test.cc node/qos_metadata_test.cc
+  node/carmen_convert_test.cc DEPS saviour_bag_node)
+if(TARGET bag_node_test)
+  target_compile_definitions(bag_node_test PRIVATE
+    SAVIOUR_SLAM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/slam")
+endif()

@@ -239,7 +239,19 @@ McapReader::McapReader(std::string path, const uint8_t* data, uint64_t size)
     : path_(std::move(path)), data_(data), size_(size) {}
 
 McapReader::~McapReader() {
-  if (data_ != nullptr) ::munmap(const_cast<uint8_t*>(data_), size_);
+  if (data_ != nullptr && mapped_) ::munmap(const_cast<uint8_t*>(data_), size_);
+}
+
+Result<std::unique_ptr<McapReader>> McapReader::FromBytes(std::string bytes) {
+  if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0) {
+    return Status::Error("not an MCAP file (bad magic)");
+  }
+  std::unique_ptr<McapReader> reader(new McapReader("(memory)", nullptr, 0));
+  reader->mapped_ = false;
+  reader->owned_ = std::move(bytes);
+  reader->data_ = reinterpret_cast<const uint8_t*>(reader->owned_.data());
+  reader->size_ = reader->owned_.size();
+  return reader;
 }
 
 Result<std::unique_ptr<McapReader>> McapReader::Open(const std::string& path) {

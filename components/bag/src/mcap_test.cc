@@ -27,14 +27,20 @@ void WriteFile(const std::string& path, const std::string& bytes) {
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
 }
 
-// Payload of message i: deterministic bytes, 100 of them.
-std::vector<uint8_t> Payload(int i) {
-  std::vector<uint8_t> p(100);
-  std::mt19937 rng(42 + i);
-  for (auto& b : p) b = static_cast<uint8_t>(rng());
-  p[0] = static_cast<uint8_t>(i);
-  p[1] = static_cast<uint8_t>(i >> 8);
-  return p;
+// Payload of message i: deterministic bytes, 100 of them (cached: tests compare many times).
+const std::vector<uint8_t>& Payload(int i) {
+  static std::vector<std::vector<uint8_t>> cache;
+  if (cache.empty()) {
+    std::mt19937 rng(42);
+    for (int k = 0; k < 1000; ++k) {
+      std::vector<uint8_t> p(100);
+      for (auto& b : p) b = static_cast<uint8_t>(rng());
+      p[0] = static_cast<uint8_t>(k);
+      p[1] = static_cast<uint8_t>(k >> 8);
+      cache.push_back(std::move(p));
+    }
+  }
+  return cache.at(i);
 }
 
 constexpr int kPerChunk = 10;
@@ -53,7 +59,7 @@ std::string WriteSample(const std::string& path, Compression compression, int n)
   const uint16_t a = w.AddChannel(schema, "/a", "cdr", {{"qos_profile", "state"}}).value();
   const uint16_t b = w.AddChannel(schema, "/b", "cdr", {}).value();
   for (int i = 0; i < n; ++i) {
-    const auto p = Payload(i);
+    const auto& p = Payload(i);
     EXPECT_TRUE(w.Write(i % 2 ? b : a, i, 1000 + i * 10, 900 + i * 10, p.data(), p.size()).ok());
   }
   EXPECT_TRUE(w.Close().ok());
@@ -66,15 +72,17 @@ struct Collected {
   ScanResult result;
 };
 
-Collected ScanFile(const std::string& path) {
+Collected ScanReader(Result<std::unique_ptr<McapReader>> reader);
+Collected ScanFile(const std::string& path) { return ScanReader(McapReader::Open(path)); }
+
+Collected ScanReader(Result<std::unique_ptr<McapReader>> reader) {
   Collected c;
-  auto reader = McapReader::Open(path);
   EXPECT_TRUE(reader.ok()) << reader.status().message();
   if (!reader.ok()) return c;
   c.result = reader.value()->Scan(
       [&](const MessageView& m, const ScanResult&) {
         const int i = m.data[0] | (m.data[1] << 8);
-        const auto expected = Payload(i);
+        const auto& expected = Payload(i);
         EXPECT_EQ(std::vector<uint8_t>(m.data, m.data + m.size), expected);
         EXPECT_EQ(m.log_time_ns, 1000u + i * 10);
         EXPECT_EQ(m.publish_time_ns, 900u + i * 10);
@@ -135,21 +143,18 @@ TEST(McapCorruption, FileCutAtAnyByteKeepsEveryCompleteChunk) {
   const std::string bytes = WriteSample(path, Compression::kZstd, 40);  // 4 chunks
   auto summary = McapReader::Open(path).value()->ReadSummary(nullptr);
   ASSERT_EQ(summary.chunk_indexes.size(), 4u);
-  const std::string cut_path = TempPath("cut.mcap");
   for (size_t cut = 8; cut < bytes.size(); ++cut) {
-    WriteFile(cut_path, bytes.substr(0, cut));
     int complete_chunks = 0;
     for (const auto& ci : summary.chunk_indexes) {
       if (ci.chunk_start_offset + ci.chunk_length <= cut) ++complete_chunks;
     }
-    const Collected c = ScanFile(cut_path);
+    const Collected c = ScanReader(McapReader::FromBytes(bytes.substr(0, cut)));
     ASSERT_EQ(c.indexes, Range(0, complete_chunks * kPerChunk)) << "cut at " << cut;
     // Only a file cut inside its last 8 bytes (the end magic) may look complete.
     EXPECT_FALSE(c.result.complete) << "cut at " << cut;
     EXPECT_FALSE(c.problems.empty()) << "cut at " << cut;
   }
   std::remove(path.c_str());
-  std::remove(cut_path.c_str());
 }
 
 TEST(McapCorruption, BadChunkCrcLosesOnlyThatChunk) {

@@ -254,11 +254,11 @@ Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription, const
 
 Result<std::shared_ptr<Subscription<SerializedSample>>> Node::CreateSerializedSubscription(
     const std::string& topic, const TypeSupport& type, const QosSpec& qos,
-    Subscription<SerializedSample>::Callback callback) {
+    Subscription<SerializedSample>::Callback callback, const SubscriptionOptions& options) {
   raw_types_.push_back(MakeSerializedTypeSupport(type));
   auto subscription =
       std::make_shared<Subscription<SerializedSample>>("", raw_types_.back(), std::move(callback));
-  if (Status s = Attach(subscription, topic, qos); !s.ok()) return s;
+  if (Status s = Attach(subscription, topic, qos, options); !s.ok()) return s;
   return subscription;
 }
 

@@ -196,6 +196,8 @@ class McapReader {
  public:
   // Fails only if the file cannot be opened or does not start with the MCAP magic.
   static Result<std::unique_ptr<McapReader>> Open(const std::string& path);
+  // Reads from a copy of `bytes` held in memory (tests, pipes).
+  static Result<std::unique_ptr<McapReader>> FromBytes(std::string bytes);
   ~McapReader();
   McapReader(const McapReader&) = delete;
   McapReader& operator=(const McapReader&) = delete;
@@ -220,6 +222,8 @@ class McapReader {
   std::string path_;
   const uint8_t* data_ = nullptr;
   uint64_t size_ = 0;
+  bool mapped_ = true;
+  std::string owned_;
 };
 
 // Copies every intact message of `input` (and its schemas and channels) into a new, complete

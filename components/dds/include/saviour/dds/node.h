@@ -220,7 +220,7 @@ class Node {
   // (typed, or from MakeSerializedTypeSupport(dds_name)) must outlive the node.
   Result<std::shared_ptr<Subscription<SerializedSample>>> CreateSerializedSubscription(
       const std::string& topic, const TypeSupport& type, const QosSpec& qos,
-      Subscription<SerializedSample>::Callback callback);
+      Subscription<SerializedSample>::Callback callback, const SubscriptionOptions& options = {});
 
   // Calls `callback` every `period` of the node's clock, first one period from now.
   std::shared_ptr<Timer> CreateTimer(std::chrono::nanoseconds period,
