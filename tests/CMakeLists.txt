@@ -77,3 +77,11 @@ endif()
 saviour_test(simulator_process_test SRCS simulator/simulator_process_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 90)
 add_dependencies(simulator_process_test saviour-sim saviour)
+
+# saviour bag as processes on real DDS; every file is judged by tests/wire/check_mcap.mjs.
+saviour_test(bag_process_test SRCS bag/bag_process_test.cc
+  DEPS saviour_test_support saviour_slam nlohmann_json::nlohmann_json TIMEOUT 240)
+if(TARGET bag_process_test)
+  target_compile_definitions(bag_process_test PRIVATE SAVIOUR_NODE="${NODE}")
+  add_dependencies(bag_process_test saviour-bag saviour wire_fixture)
+endif()

@@ -369,8 +369,8 @@ Result<RecordStats> Record(const RecordOptions& options) {
         }
         subscriptions.push_back(sub.value());
         if (!options.quiet) {
-          std::cerr << "recording " << topic << " [" << channel.metadata["topic_type"]
-                    << "] domain " << dn.domain << " qos " << qos.name << "\n";
+          std::cout << "recording " << topic << " [" << channel.metadata["topic_type"]
+                    << "] domain " << dn.domain << " qos " << qos.name << std::endl;
         }
       }
     }

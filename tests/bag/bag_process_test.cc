@@ -1,0 +1,265 @@
+// `saviour bag` as real processes on real DDS, with Foxglove's MCAP and CDR readers
+// (tests/wire/check_mcap.mjs, npm) as the independent judge of every file written here.
+// Domains 75-84 belong to these tests.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <csignal>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "saviour/slam/carmen_reader.h"
+#include "subprocess.h"
+
+namespace {
+
+using namespace std::chrono_literals;
+using saviour::testing::RunProcess;
+using saviour::testing::Subprocess;
+
+const std::string kSaviour = std::string(SAVIOUR_BIN_DIR) + "/saviour";
+const std::string kFixture = std::string(SAVIOUR_TEST_BIN_DIR) + "/wire_fixture";
+const std::string kCheck = std::string(SAVIOUR_SOURCE_DIR) + "/tests/wire/check_mcap.mjs";
+const std::string kAces = std::string(SAVIOUR_SOURCE_DIR) + "/tests/data/slam/aces_first150.clf";
+
+std::string Temp(const std::string& name) {
+  return ::testing::TempDir() + "/bag_process_" + std::to_string(getpid()) + "_" + name;
+}
+
+void WriteText(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
+
+int Count(const std::string& text, const std::string& what) {
+  int n = 0;
+  for (size_t p = text.find(what); p != std::string::npos; p = text.find(what, p + 1)) ++n;
+  return n;
+}
+
+// Runs the independent checker; returns its verdict with its output for the failure message.
+testing::AssertionResult CheckedByFoxglove(const std::string& mcap, const std::string& expected) {
+  auto check = RunProcess({SAVIOUR_NODE, kCheck, mcap, expected}, 120s);
+  if (check.exit_code == 0 && check.out.rfind("OK ", 0) == 0) {
+    return testing::AssertionSuccess() << check.out;
+  }
+  return testing::AssertionFailure() << "check_mcap.mjs exit " << check.exit_code << "\n"
+                                     << check.out << check.err;
+}
+
+// wire_fixture publishes one sample of every IDL type (transient-local); the recorder joins
+// later, gets them all, and is stopped with Ctrl-C (SIGINT), which must close the file.
+struct Recording {
+  std::string file, manifest;
+};
+
+Recording RecordEveryType(const std::string& backend, int domain) {
+  Recording r{Temp(backend + ".mcap"), Temp(backend + ".jsonl")};
+  Subprocess fixture({kFixture, "--domain", std::to_string(domain)});
+  EXPECT_TRUE(fixture.WaitForOutput("ready", 30s)) << fixture.err();
+  const int types = Count(fixture.out(), "\"topic\":\"/wire/");
+  EXPECT_GE(types, 43);
+  Subprocess record({kSaviour, "bag", "record", "-o", r.file, "--domain", std::to_string(domain),
+                     "--all", "--dds", backend});
+  // One "recording" line per topic once its reader exists; a line names a topic once.
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (Count(record.out(), "recording /wire/") < types &&
+         std::chrono::steady_clock::now() < deadline) {
+    record.WaitForOutput("recording /wire/visualization_msgs/UVCoordinate", 1s);
+  }
+  EXPECT_EQ(Count(record.out(), "recording /wire/"), types) << record.out() << record.err();
+  // Transient-local samples arrive right after matching; leave ample room on a loaded machine.
+  std::this_thread::sleep_for(4s);
+  record.Signal(SIGINT);
+  EXPECT_EQ(record.Wait(30s), 0) << record.err();
+  EXPECT_NE(record.err().find("recorded " + std::to_string(types) + " messages"), std::string::npos)
+      << record.err();
+  EXPECT_NE(record.err().find("dropped 0"), std::string::npos) << record.err();
+  WriteText(r.manifest, fixture.out());
+  return r;
+}
+
+class BagRecordTest : public ::testing::TestWithParam<std::pair<std::string, int>> {};
+
+// The first "Done when" item: every type recorded off the wire, read by @mcap/core (summary,
+// indexes, CRCs) and decoded from the embedded ros2msg/omgidl schema with the values sent.
+TEST_P(BagRecordTest, EveryTypeIsRecordedAndFoxgloveDecodesItFromTheEmbeddedSchema) {
+  const auto [backend, domain] = GetParam();
+  const Recording r = RecordEveryType(backend, domain);
+  EXPECT_TRUE(CheckedByFoxglove(r.file, r.manifest));
+
+  auto info = RunProcess({kSaviour, "bag", "info", r.file, "--json"}, 30s);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto json = nlohmann::json::parse(info.out);
+  EXPECT_TRUE(json["complete"].get<bool>());
+  EXPECT_TRUE(json["problems"].empty());
+  bool saw_segments = false;
+  for (const auto& t : json["topics"]) {
+    EXPECT_EQ(t["encoding"], "cdr");
+    EXPECT_EQ(t["metadata"]["domain_id"], std::to_string(domain));
+    EXPECT_EQ(t["metadata"]["qos.durability"], "transient_local");
+    EXPECT_EQ(t["count"], 1);
+    const std::string type = t["type"];
+    EXPECT_EQ(t["schema_encoding"], type.rfind("saviour_msgs/", 0) == 0 ? "omgidl" : "ros2msg");
+    if (t["topic"] == "/wire/saviour_msgs/MapSegment") {
+      saw_segments = true;
+      EXPECT_EQ(t["metadata"]["dds_type"], "saviour_msgs::msg::dds_::MapSegment_");
+    }
+  }
+  EXPECT_TRUE(saw_segments);
+  std::remove(r.file.c_str());
+  std::remove(r.manifest.c_str());
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, BagRecordTest,
+                         ::testing::Values(std::make_pair(std::string("fastdds"), 75),
+                                           std::make_pair(std::string("cyclonedds"), 76)),
+                         [](const auto& test_info) { return test_info.param.first; });
+
+// Replay keeps the recorded QoS: a subscriber that joins after the player published still
+// gets the transient-local samples, byte for byte what the original publisher sent.
+TEST(BagPlayTest, TransientLocalSamplesReachALateJoinerUnchanged) {
+  const Recording r = RecordEveryType("fastdds", 77);
+  Subprocess play(
+      {kSaviour, "bag", "play", r.file, "--domain", "78", "--keep-alive", "60", "--no-keyboard"});
+  // The recording spans about a second; the echo below joins well after it was all published.
+  std::this_thread::sleep_for(5s);
+  for (const char* topic : {"/wire/saviour_msgs/MapSegment", "/wire/sensor_msgs/LaserScan"}) {
+    auto echo = RunProcess({kSaviour, "topic", "echo", topic, "--domain", "78", "--count", "1",
+                            "--json", "--timeout", "30"},
+                           45s);
+    ASSERT_EQ(echo.exit_code, 0) << topic << ": " << echo.err << play.err();
+    std::string wanted;
+    std::ifstream in(r.manifest);
+    for (std::string line; std::getline(in, line);) {
+      if (line.find(std::string("\"topic\":\"") + topic + "\"") != std::string::npos) {
+        wanted = nlohmann::json::parse(line)["expected"].dump();
+      }
+    }
+    EXPECT_EQ(nlohmann::json::parse(echo.out.substr(0, echo.out.find('\n'))).dump(), wanted)
+        << topic;
+  }
+  play.Signal(SIGINT);
+  EXPECT_EQ(play.Wait(30s), 0) << play.err();
+  std::remove(r.file.c_str());
+  std::remove(r.manifest.c_str());
+}
+
+// A recording cut short (a crash) is readable up to its last complete chunk; `bag recover`
+// turns it into a complete file that the independent reader accepts.
+TEST(BagRecoverTest, CutRecordingIsRepairedIntoAValidFile) {
+  const std::string full = Temp("aces_full.mcap");
+  auto convert = RunProcess(
+      {kSaviour, "bag", "convert", "--carmen", kAces, "-o", full, "--chunk-size", "16"}, 60s);
+  ASSERT_EQ(convert.exit_code, 0) << convert.err;
+  std::ifstream in(full, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), {});
+  const std::string cut = Temp("aces_cut.mcap");
+  WriteText(cut, bytes.substr(0, bytes.size() * 2 / 3));
+
+  auto info = RunProcess({kSaviour, "bag", "info", cut, "--json"}, 30s);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto json = nlohmann::json::parse(info.out);
+  EXPECT_FALSE(json["complete"].get<bool>());
+  EXPECT_FALSE(json["problems"].empty());
+  const int readable = json["messages"];
+  EXPECT_GT(readable, 100);
+  EXPECT_LT(readable, 300);
+
+  const std::string fixed = Temp("aces_fixed.mcap");
+  auto recover = RunProcess({kSaviour, "bag", "recover", cut, "-o", fixed}, 60s);
+  ASSERT_EQ(recover.exit_code, 0) << recover.err;
+  EXPECT_NE(recover.err.find("recovered " + std::to_string(readable) + " messages"),
+            std::string::npos)
+      << recover.err;
+  EXPECT_TRUE(CheckedByFoxglove(fixed, "-"));
+  for (const auto& f : {full, cut, fixed}) std::remove(f.c_str());
+}
+
+nlohmann::ordered_json Stamp(double time_s, const std::string& frame) {
+  const auto ns = static_cast<uint64_t>(std::llround(time_s * 1e9));
+  return {{"stamp", {{"sec", ns / 1000000000ull}, {"nanosec", ns % 1000000000ull}}},
+          {"frame_id", frame}};
+}
+
+// The converted CARMEN log decodes in Foxglove's reader to the log's own numbers, derived
+// here straight from the log (not through the converter).
+TEST(BagConvertTest, CarmenLogDecodesToTheLogsRangesAndPoses) {
+  const std::string out = Temp("aces.mcap");
+  auto convert = RunProcess({kSaviour, "bag", "convert", "--carmen", kAces, "-o", out, "--robot",
+                             "robot1", "--compression", "lz4"},
+                            60s);
+  ASSERT_EQ(convert.exit_code, 0) << convert.err;
+  EXPECT_NE(convert.err.find("converted 150 scans"), std::string::npos) << convert.err;
+
+  std::ifstream log(kAces);
+  std::string expected;
+  saviour::slam::ReadCarmen(
+      log, {},
+      [&](const saviour::slam::CarmenScan& s) {
+        const size_t n = s.scan.ranges_m.size();
+        nlohmann::ordered_json scan = {
+            {"header", Stamp(s.time_s, "robot1/laser")},
+            {"angle_min", static_cast<float>(s.scan.angle_min_rad)},
+            {"angle_max",
+             static_cast<float>(s.scan.angle_min_rad + s.scan.angle_increment_rad * (n - 1))},
+            {"angle_increment", static_cast<float>(s.scan.angle_increment_rad)},
+            {"time_increment", 0.0},
+            {"scan_time", 0.0},
+            {"range_min", 0.0},
+            {"range_max", static_cast<float>(49.9)},
+            {"ranges", s.scan.ranges_m},
+            {"intensities", nlohmann::ordered_json::array()}};
+        expected +=
+            nlohmann::ordered_json{{"topic", "/robot1/scan"}, {"expected", scan}}.dump() + "\n";
+        const std::vector<double> zeros(36, 0.0);
+        const nlohmann::ordered_json v0 = {{"x", 0.0}, {"y", 0.0}, {"z", 0.0}};
+        nlohmann::ordered_json odom = {
+            {"header", Stamp(s.time_s, "robot1/odom")},
+            {"child_frame_id", "robot1/base_link"},
+            {"pose",
+             {{"pose",
+               {{"position", {{"x", s.odometry_pose.x}, {"y", s.odometry_pose.y}, {"z", 0.0}}},
+                {"orientation",
+                 {{"x", 0.0},
+                  {"y", 0.0},
+                  {"z", std::sin(s.odometry_pose.theta / 2)},
+                  {"w", std::cos(s.odometry_pose.theta / 2)}}}}},
+              {"covariance", zeros}}},
+            {"twist", {{"twist", {{"linear", v0}, {"angular", v0}}}, {"covariance", zeros}}}};
+        expected +=
+            nlohmann::ordered_json{{"topic", "/robot1/odom"}, {"expected", odom}}.dump() + "\n";
+      },
+      nullptr);
+  const std::string expected_path = Temp("aces.jsonl");
+  WriteText(expected_path, expected);
+  EXPECT_TRUE(CheckedByFoxglove(out, expected_path));
+  std::remove(out.c_str());
+  std::remove(expected_path.c_str());
+}
+
+TEST(BagCliTest, BadInputGivesAClearErrorNotACrash) {
+  const std::string junk = Temp("junk.mcap");
+  WriteText(junk, "definitely not an mcap file");
+  auto info = RunProcess({kSaviour, "bag", "info", junk}, 30s);
+  EXPECT_EQ(info.exit_code, 1);
+  EXPECT_NE(info.err.find("not an MCAP file"), std::string::npos) << info.err;
+  auto play = RunProcess({kSaviour, "bag", "play", junk + ".missing", "--no-keyboard"}, 30s);
+  EXPECT_EQ(play.exit_code, 1);
+  EXPECT_NE(play.err.find("cannot open"), std::string::npos) << play.err;
+  auto remap = RunProcess({kSaviour, "bag", "play", junk, "--remap", "nonsense"}, 30s);
+  EXPECT_EQ(remap.exit_code, 2);
+  auto record = RunProcess({kSaviour, "bag", "record", "-o", "/nonexistent/dir/x.mcap", "--domain",
+                            "79", "--duration", "1"},
+                           30s);
+  EXPECT_EQ(record.exit_code, 1);
+  EXPECT_NE(record.err.find("cannot create"), std::string::npos) << record.err;
+  auto regex = RunProcess(
+      {kSaviour, "bag", "record", "-o", Temp("r.mcap"), "--regex", "(", "--domain", "79"}, 30s);
+  EXPECT_EQ(regex.exit_code, 1);
+  EXPECT_NE(regex.err.find("bad regular expression"), std::string::npos) << regex.err;
+  std::remove(junk.c_str());
+}
+
+}  // namespace
