@@ -28,3 +28,12 @@ if(TARGET bag_node_test)
   target_compile_definitions(bag_node_test PRIVATE
     SAVIOUR_SLAM_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/slam")
 endif()
+
+# Recording throughput against the raw disk, playback timing (docs/PERFORMANCE.md).
+if(SAVIOUR_BUILD_BENCHMARKS)
+  saviour_executable(bag_benchmark SRCS bench/bag_benchmark.cc
+                     DEPS saviour_bag saviour_dds saviour_test_support)
+  target_include_directories(bag_benchmark PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  target_compile_definitions(bag_benchmark PRIVATE SAVIOUR_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(bag_benchmark saviour-bag saviour)
+endif()

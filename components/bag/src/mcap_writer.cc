@@ -214,22 +214,27 @@ Status McapWriter::Flush() {
   if (chunk_messages_ == 0) return Status();
   const uint32_t uncompressed_crc = internal::Crc32(
       0, reinterpret_cast<const uint8_t*>(chunk_records_.data()), chunk_records_.size());
-  if (Status s = internal::Compress(options_.compression, options_.zstd_level, chunk_records_,
-                                    &compressed_);
-      !s.ok()) {
-    return s;
+  // Uncompressed chunks are written straight from the record buffer.
+  const bool raw = options_.compression == Compression::kNone;
+  if (!raw) {
+    if (Status s = internal::Compress(options_.compression, options_.zstd_level, chunk_records_,
+                                      &compressed_);
+        !s.ok()) {
+      return s;
+    }
   }
+  const std::string& payload = raw ? chunk_records_ : compressed_;
   const std::string compression = CompressionName(options_.compression);
   ChunkIndex index;
   index.message_start_time_ns = chunk_start_ns_;
   index.message_end_time_ns = chunk_end_ns_;
   index.chunk_start_offset = offset_;
   index.compression = compression;
-  index.compressed_size = compressed_.size();
+  index.compressed_size = payload.size();
   index.uncompressed_size = chunk_records_.size();
 
   std::string head;
-  const uint64_t body_length = 8 + 8 + 8 + 4 + 4 + compression.size() + 8 + compressed_.size();
+  const uint64_t body_length = 8 + 8 + 8 + 4 + 4 + compression.size() + 8 + payload.size();
   PutU8(&head, static_cast<uint8_t>(Opcode::kChunk));
   PutU64(&head, body_length);
   PutU64(&head, chunk_start_ns_);
@@ -237,10 +242,12 @@ Status McapWriter::Flush() {
   PutU64(&head, chunk_records_.size());
   PutU32(&head, uncompressed_crc);
   PutString(&head, compression);
-  PutU64(&head, compressed_.size());
-  // One write for head + payload keeps a torn chunk at the end of the file, never in the middle.
-  head += compressed_;
+  PutU64(&head, payload.size());
   if (Status s = WriteRaw(reinterpret_cast<const uint8_t*>(head.data()), head.size()); !s.ok()) {
+    return s;
+  }
+  if (Status s = WriteRaw(reinterpret_cast<const uint8_t*>(payload.data()), payload.size());
+      !s.ok()) {
     return s;
   }
   index.chunk_length = 1 + 8 + body_length;
