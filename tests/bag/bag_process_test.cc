@@ -117,6 +117,43 @@ INSTANTIATE_TEST_SUITE_P(Backends, BagRecordTest,
                                            std::make_pair(std::string("cyclonedds"), 76)),
                          [](const auto& test_info) { return test_info.param.first; });
 
+// --max-bag-size splits the recording; every piece stands alone (schemas and channels
+// repeated) and together they hold every message once.
+TEST(BagRecordSplitTest, SplitFilesEachStandAloneAndTogetherHoldEverything) {
+  const std::string base = Temp("split.mcap");
+  Subprocess fixture({kFixture, "--domain", "79"});
+  ASSERT_TRUE(fixture.WaitForOutput("ready", 30s)) << fixture.err();
+  const int types = Count(fixture.out(), "\"topic\":\"/wire/");
+  Subprocess record({kSaviour, "bag", "record", "-o", base, "--domain", "79", "--all",
+                     "--max-bag-size", "40000", "--chunk-size", "1"});
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (Count(record.out(), "recording /wire/") < types &&
+         std::chrono::steady_clock::now() < deadline) {
+    record.WaitForOutput("recording /wire/visualization_msgs/UVCoordinate", 1s);
+  }
+  std::this_thread::sleep_for(4s);
+  record.Signal(SIGINT);
+  ASSERT_EQ(record.Wait(30s), 0) << record.err();
+  const std::string stem = base.substr(0, base.size() - 5);
+  int total = 0, files = 0;
+  for (int i = 0;; ++i) {
+    const std::string piece = stem + "_" + std::to_string(i) + ".mcap";
+    if (!std::ifstream(piece)) break;
+    ++files;
+    auto info = RunProcess({kSaviour, "bag", "info", piece, "--json"}, 30s);
+    ASSERT_EQ(info.exit_code, 0) << info.err;
+    const auto json = nlohmann::json::parse(info.out);
+    EXPECT_TRUE(json["complete"].get<bool>()) << piece;
+    total += json["messages"].get<int>();
+    if (i == 1) {
+      EXPECT_TRUE(CheckedByFoxglove(piece, "-"));
+    }
+    std::remove(piece.c_str());
+  }
+  EXPECT_GE(files, 2);
+  EXPECT_EQ(total, types);
+}
+
 // Replay keeps the recorded QoS: a subscriber that joins after the player published still
 // gets the transient-local samples, byte for byte what the original publisher sent.
 TEST(BagPlayTest, TransientLocalSamplesReachALateJoinerUnchanged) {

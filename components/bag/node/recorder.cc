@@ -130,10 +130,12 @@ class FileWriter {
   }
 
   Status Handle(QueuedMessage& m) {
+    // A file holds at least one message, however large its schemas and channels alone are.
     const bool split =
-        (options_.max_file_bytes > 0 && writer_->file_bytes() >= options_.max_file_bytes) ||
-        (options_.max_file_duration_s > 0 && file_start_ns_ != 0 &&
-         static_cast<double>(m.log_ns - file_start_ns_) >= options_.max_file_duration_s * 1e9);
+        writer_->message_count() > 0 &&
+        ((options_.max_file_bytes > 0 && writer_->file_bytes() >= options_.max_file_bytes) ||
+         (options_.max_file_duration_s > 0 && file_start_ns_ != 0 &&
+          static_cast<double>(m.log_ns - file_start_ns_) >= options_.max_file_duration_s * 1e9));
     if (split) {
       if (Status s = OpenNext(); !s.ok()) return s;
     }
