@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <vector>
 
 #include "saviour/dds/generated_types.h"
 #include "saviour/dds/typed_support.h"
 #include "saviour/slam/carmen_reader.h"
+#include "saviour/slam/segment_slam.h"
 
 namespace saviour::bag {
 namespace {
@@ -78,6 +80,80 @@ TEST(CarmenConvert, ScansAndPosesReadBackExactly) {
   EXPECT_EQ(scans, 150u);
   EXPECT_EQ(odoms, 150u);
   EXPECT_TRUE(problems.empty());
+  std::remove(out.c_str());
+}
+
+// What a SLAM node fed from the converted log gets: the scans and odometry back out of the
+// MCAP, through the ROS messages' own field types (float32 angles), into the SLAM library.
+// Its trajectory must match `saviour slam run --carmen` on the log itself (the same
+// pipeline as slam_main.cc: every scan, then OptimizeAll).
+TEST(CarmenConvert, SlamOnTheConvertedLogMatchesSlamOnTheLog) {
+  const std::string out =
+      ::testing::TempDir() + "/carmen_slam_" + std::to_string(getpid()) + ".mcap";
+  CarmenConvertOptions options;
+  options.input = kLog;
+  options.output = out;
+  ASSERT_TRUE(ConvertCarmen(options).ok());
+
+  std::vector<slam::CarmenScan> from_log;
+  std::ifstream in(kLog);
+  slam::ReadCarmen(
+      in, {}, [&](const slam::CarmenScan& s) { from_log.push_back(s); }, nullptr);
+
+  std::vector<slam::CarmenScan> from_bag;
+  sensor_msgs::msg::LaserScan scan;
+  nav_msgs::msg::Odometry odom;
+  McapReader::Open(out).value()->Scan(
+      [&](const MessageView& m, const ScanResult&) {
+        if (m.channel_id == 0) {
+          EXPECT_TRUE(
+              dds::TypeSupportOf<sensor_msgs::msg::LaserScan>().deserialize(m.data, m.size, &scan));
+          slam::CarmenScan s;
+          s.scan.angle_min_rad = scan.angle_min();
+          s.scan.angle_increment_rad = scan.angle_increment();
+          s.scan.max_range_m = scan.range_max();
+          s.scan.ranges_m = scan.ranges();
+          s.time_s = scan.header().stamp().sec() + scan.header().stamp().nanosec() * 1e-9;
+          from_bag.push_back(s);
+        } else {
+          EXPECT_TRUE(
+              dds::TypeSupportOf<nav_msgs::msg::Odometry>().deserialize(m.data, m.size, &odom));
+          const auto& p = odom.pose().pose();
+          from_bag.back().odometry_pose =
+              slam::Pose2(p.position().x(), p.position().y(),
+                          2 * std::atan2(p.orientation().z(), p.orientation().w()));
+        }
+        return true;
+      },
+      nullptr);
+  ASSERT_EQ(from_bag.size(), from_log.size());
+
+  auto run = [](const std::vector<slam::CarmenScan>& scans) {
+    slam::SegmentSlam slam(slam::CreateSegmentSlamOptions());
+    for (const auto& s : scans) slam.AddScan(s.scan, s.odometry_pose, s.time_s);
+    slam.OptimizeAll();
+    return slam.Trajectory();
+  };
+  const auto live = run(from_log);
+  const auto replayed = run(from_bag);
+  ASSERT_EQ(live.size(), replayed.size());
+  double max_position_m = 0, max_angle_rad = 0, max_time_s = 0;
+  for (size_t i = 0; i < live.size(); ++i) {
+    max_position_m = std::max(max_position_m, std::hypot(live[i].pose.x - replayed[i].pose.x,
+                                                         live[i].pose.y - replayed[i].pose.y));
+    max_angle_rad =
+        std::max(max_angle_rad,
+                 std::abs(std::remainder(live[i].pose.theta - replayed[i].pose.theta, 2 * M_PI)));
+    max_time_s = std::max(max_time_s, std::abs(live[i].time_s - replayed[i].time_s));
+  }
+  // The only differences the conversion may introduce: -90 deg and the beam spacing as
+  // float32 (1e-8 rad), the time to the ns. SLAM must not turn them into anything visible.
+  EXPECT_LT(max_position_m, 1e-4);
+  EXPECT_LT(max_angle_rad, 1e-5);
+  EXPECT_LT(max_time_s, 1e-6);
+  std::cout << "SLAM on the converted log vs on the log: max position difference " << max_position_m
+            << " m, max heading difference " << max_angle_rad << " rad over " << live.size()
+            << " poses\n";
   std::remove(out.c_str());
 }
 
