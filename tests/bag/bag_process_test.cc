@@ -8,6 +8,7 @@
 #include <csignal>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
@@ -274,6 +275,48 @@ TEST(BagConvertTest, CarmenLogDecodesToTheLogsRangesAndPoses) {
   EXPECT_TRUE(CheckedByFoxglove(out, expected_path));
   std::remove(out.c_str());
   std::remove(expected_path.c_str());
+}
+
+// play's window, topic selection and remapping: scans 10..15 s into the converted log, on a
+// new name, arrive with the log's own ranges.
+TEST(BagPlayTest, WindowTopicsAndRemapSelectWhatIsPublished) {
+  const std::string file = Temp("aces_play.mcap");
+  ASSERT_EQ(RunProcess({kSaviour, "bag", "convert", "--carmen", kAces, "-o", file}, 60s).exit_code,
+            0);
+  std::map<uint64_t, std::vector<float>> log_ranges;
+  std::ifstream log(kAces);
+  saviour::slam::ReadCarmen(
+      log, {},
+      [&](const saviour::slam::CarmenScan& s) {
+        log_ranges[static_cast<uint64_t>(std::llround(s.time_s * 1e9))] = s.scan.ranges_m;
+      },
+      nullptr);
+  // The subscriber first (best-effort, volatile: it must be there when the player starts).
+  Subprocess echo({kSaviour, "topic", "echo", "/r9/scan", "--domain", "81", "--type",
+                   "sensor_msgs/msg/LaserScan", "--qos", "sensor_data", "--count", "20", "--json",
+                   "--timeout", "90"});
+  std::this_thread::sleep_for(1s);
+  auto play = RunProcess({kSaviour, "bag", "play", file, "--domain", "81", "--start-offset", "10",
+                          "--duration", "5", "--rate", "2", "--topics", "/robot1/scan", "--remap",
+                          "/robot1/scan:=/r9/scan", "--delay", "3", "--no-keyboard"},
+                         60s);
+  ASSERT_EQ(play.exit_code, 0) << play.err;
+  EXPECT_NE(play.err.find("published 26 messages"), std::string::npos) << play.err;
+  ASSERT_EQ(echo.Wait(60s), 0) << echo.err();
+  std::istringstream lines(echo.out());
+  int checked = 0;
+  for (std::string line; std::getline(lines, line);) {
+    const auto scan = nlohmann::json::parse(line);
+    const uint64_t ns = scan["header"]["stamp"]["sec"].get<uint64_t>() * 1000000000ull +
+                        scan["header"]["stamp"]["nanosec"].get<uint64_t>();
+    EXPECT_GE(ns, 1010000000000ull);
+    EXPECT_LE(ns, 1015000000000ull);
+    ASSERT_TRUE(log_ranges.count(ns)) << ns;
+    EXPECT_EQ(scan["ranges"].get<std::vector<float>>(), log_ranges[ns]);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 20);
+  std::remove(file.c_str());
 }
 
 TEST(BagCliTest, BadInputGivesAClearErrorNotACrash) {
