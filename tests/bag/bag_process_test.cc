@@ -118,6 +118,39 @@ INSTANTIATE_TEST_SUITE_P(Backends, BagRecordTest,
                                            std::make_pair(std::string("cyclonedds"), 76)),
                          [](const auto& test_info) { return test_info.param.first; });
 
+// A recorder killed outright (SIGKILL: no chance to close the file) loses at most the last
+// flush interval: what it had for a second is on disk, `bag info` reads it, and `bag recover`
+// makes a complete file whose every message Foxglove decodes to what was sent.
+TEST(BagRecordCrashTest, KilledRecorderLosesNothingOlderThanTheFlushInterval) {
+  const std::string file = Temp("killed.mcap");
+  Subprocess fixture({kFixture, "--domain", "82"});
+  ASSERT_TRUE(fixture.WaitForOutput("ready", 30s)) << fixture.err();
+  const int types = Count(fixture.out(), "\"topic\":\"/wire/");
+  Subprocess record({kSaviour, "bag", "record", "-o", file, "--domain", "82", "--all"});
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (Count(record.out(), "recording /wire/") < types &&
+         std::chrono::steady_clock::now() < deadline) {
+    record.WaitForOutput("recording /wire/visualization_msgs/UVCoordinate", 1s);
+  }
+  std::this_thread::sleep_for(5s);  // several flush intervals (1 s) after the last sample
+  record.Signal(SIGKILL);
+  record.Wait(10s);
+
+  auto info = RunProcess({kSaviour, "bag", "info", file, "--json"}, 30s);
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  const auto json = nlohmann::json::parse(info.out);
+  EXPECT_FALSE(json["complete"].get<bool>());
+  EXPECT_EQ(json["messages"].get<int>(), types);
+
+  const std::string fixed = Temp("killed_fixed.mcap");
+  auto recover = RunProcess({kSaviour, "bag", "recover", file, "-o", fixed}, 60s);
+  ASSERT_EQ(recover.exit_code, 0) << recover.err;
+  const std::string manifest = Temp("killed.jsonl");
+  WriteText(manifest, fixture.out());
+  EXPECT_TRUE(CheckedByFoxglove(fixed, manifest));
+  for (const auto& f : {file, fixed, manifest}) std::remove(f.c_str());
+}
+
 // --max-bag-size splits the recording; every piece stands alone (schemas and channels
 // repeated) and together they hold every message once.
 TEST(BagRecordSplitTest, SplitFilesEachStandAloneAndTogetherHoldEverything) {

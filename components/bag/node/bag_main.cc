@@ -218,6 +218,8 @@ int main(int argc, char** argv) {
   rec->add_option("--duration", record.duration_s, "stop after S seconds (default: Ctrl-C)");
   rec->add_option("--dds", dds, "fastdds or cyclonedds");
   rec->add_flag("-q,--quiet", record.quiet, "no progress output");
+  bool fsync_chunks = false;
+  rec->add_flag("--fsync", fsync_chunks, "fdatasync after every chunk (survives power loss)");
   add_writer_options(rec);
 
   PlayOptions play;
@@ -272,6 +274,7 @@ int main(int argc, char** argv) {
     if (record.domains.empty()) record.domains = {0};
     record.backend = dds;
     record.writer = WriterFrom(compression, chunk_kib, level);
+    record.writer.fsync_on_chunk = fsync_chunks;
     auto stats = Record(record);
     if (!stats.ok()) {
       std::cerr << "error: " << stats.status().message() << "\n";
