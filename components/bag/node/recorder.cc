@@ -60,12 +60,13 @@ class WriteQueue {
     }
     bytes_ += m.bytes.size();
     items_.emplace_back(std::move(m));
-    wake_.notify_one();
+    // Wake the writer only when it sleeps: a futex call per sample costs the receive thread.
+    if (waiting_) wake_.notify_one();
   }
   void PushChannel(QueuedChannel c) {
     std::lock_guard<std::mutex> lock(mutex_);
     items_.emplace_back(std::move(c));
-    wake_.notify_one();
+    if (waiting_) wake_.notify_one();
   }
   void Stop() {
     std::lock_guard<std::mutex> lock(mutex_);
@@ -76,7 +77,9 @@ class WriteQueue {
   bool Take(std::deque<std::variant<QueuedMessage, QueuedChannel>>* out,
             std::chrono::nanoseconds timeout) {
     std::unique_lock<std::mutex> lock(mutex_);
+    waiting_ = true;
     wake_.wait_for(lock, timeout, [&] { return !items_.empty() || stopped_; });
+    waiting_ = false;
     out->swap(items_);
     bytes_ = 0;
     return !(stopped_ && out->empty());
@@ -94,6 +97,7 @@ class WriteQueue {
   size_t max_bytes_;
   uint64_t dropped_ = 0;
   bool stopped_ = false;
+  bool waiting_ = false;
 };
 
 // Owns the MCAP file(s): runs on its own thread.
@@ -359,9 +363,15 @@ Result<RecordStats> Record(const RecordOptions& options) {
         auto sub = dn.node->CreateSerializedSubscription(
             topic, raw_types.back(), reader_qos,
             [&queue, id](const dds::SerializedSample& s, const dds::SampleInfo& sample_info) {
-              queue.PushMessage({id, static_cast<uint32_t>(sample_info.sequence_number),
-                                 static_cast<uint64_t>(WallNs()),
-                                 static_cast<uint64_t>(sample_info.source_timestamp_ns), s.bytes});
+              QueuedMessage m{id,
+                              static_cast<uint32_t>(sample_info.sequence_number),
+                              static_cast<uint64_t>(WallNs()),
+                              static_cast<uint64_t>(sample_info.source_timestamp_ns),
+                              {}};
+              // The subscription's sample is refilled by the next take: moving its bytes out
+              // saves copying every image a second time.
+              m.bytes.swap(const_cast<dds::SerializedSample&>(s).bytes);
+              queue.PushMessage(std::move(m));
             },
             sub_options);
         if (!sub.ok()) {
