@@ -190,14 +190,18 @@ TEST(BagRecordSplitTest, SplitFilesEachStandAloneAndTogetherHoldEverything) {
 
 // Replay keeps the recorded QoS: a subscriber that joins after the player published still
 // gets the transient-local samples, byte for byte what the original publisher sent.
-TEST(BagPlayTest, TransientLocalSamplesReachALateJoinerUnchanged) {
-  const Recording r = RecordEveryType("fastdds", 77);
-  Subprocess play(
-      {kSaviour, "bag", "play", r.file, "--domain", "78", "--keep-alive", "60", "--no-keyboard"});
+class BagPlayLateJoinerTest : public ::testing::TestWithParam<std::tuple<std::string, int, int>> {};
+
+TEST_P(BagPlayLateJoinerTest, TransientLocalSamplesReachALateJoinerUnchanged) {
+  const auto [backend, record_domain, play_domain] = GetParam();
+  const Recording r = RecordEveryType(backend, record_domain);
+  const std::string domain = std::to_string(play_domain);
+  Subprocess play({kSaviour, "bag", "play", r.file, "--domain", domain, "--keep-alive", "60",
+                   "--no-keyboard", "--dds", backend});
   // The recording spans about a second; the echo below joins well after it was all published.
   std::this_thread::sleep_for(5s);
   for (const char* topic : {"/wire/saviour_msgs/MapSegment", "/wire/sensor_msgs/LaserScan"}) {
-    auto echo = RunProcess({kSaviour, "topic", "echo", topic, "--domain", "78", "--count", "1",
+    auto echo = RunProcess({kSaviour, "topic", "echo", topic, "--domain", domain, "--count", "1",
                             "--json", "--timeout", "30"},
                            45s);
     ASSERT_EQ(echo.exit_code, 0) << topic << ": " << echo.err << play.err();
@@ -216,6 +220,12 @@ TEST(BagPlayTest, TransientLocalSamplesReachALateJoinerUnchanged) {
   std::remove(r.file.c_str());
   std::remove(r.manifest.c_str());
 }
+
+// The recorder and the player on each vendor; the late subscriber is always Fast DDS.
+INSTANTIATE_TEST_SUITE_P(Backends, BagPlayLateJoinerTest,
+                         ::testing::Values(std::make_tuple(std::string("fastdds"), 77, 78),
+                                           std::make_tuple(std::string("cyclonedds"), 80, 83)),
+                         [](const auto& test_info) { return std::get<0>(test_info.param); });
 
 // A recording cut short (a crash) is readable up to its last complete chunk; `bag recover`
 // turns it into a complete file that the independent reader accepts.

@@ -345,10 +345,10 @@ int main(int argc, char** argv) {
                 r.file_mb, r.raw_disk_mbps, mbps / r.raw_disk_mbps);
   }
 
-  // Playback timing of the first (nominal) recording, into a domain nobody listens on.
+  // Playback timing of the first (nominal) recording (the recorder is gone: nobody listens).
   if (!runs.empty()) {
     auto play = RunProcess({kSaviour, "bag", "play", runs[0].file, "--domain",
-                            std::to_string(domain - 1), "--timing", "--quiet", "--no-keyboard"},
+                            std::to_string(domain), "--timing", "--quiet", "--no-keyboard"},
                            std::chrono::seconds(static_cast<int>(seconds * 4 + 60)));
     std::printf("\nplayback of the %.0fx recording: %s", runs[0].scale, play.out.c_str());
     if (play.exit_code != 0) std::cerr << play.err;
