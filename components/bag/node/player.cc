@@ -192,6 +192,7 @@ Result<PlayStats> Play(const PlayOptions& options) {
     Clock::time_point wall_start;
     Clock::time_point next_clock;
     Clock::duration paused_total{};
+    Clock::time_point paused_at;  // when the current pause began (outlives one message)
     Clock::time_point last_progress;
     auto publish_clock = [&](uint64_t bag_ns) {
       clock_msg.clock().sec(static_cast<int32_t>(bag_ns / 1000000000ull));
@@ -244,7 +245,6 @@ Result<PlayStats> Play(const PlayOptions& options) {
                    std::chrono::nanoseconds(static_cast<int64_t>(
                        static_cast<double>(m.log_time_ns - first_ns) / options.rate));
           };
-          Clock::time_point paused_at;
           while (true) {
             if (dds::Executor::ShutdownRequested()) {
               quit = true;
