@@ -118,6 +118,31 @@ INSTANTIATE_TEST_SUITE_P(Backends, BagRecordTest,
                                            std::make_pair(std::string("cyclonedds"), 76)),
                          [](const auto& test_info) { return test_info.param.first; });
 
+// Topic selection: names, --regex and --exclude decide what is recorded.
+TEST(BagRecordSelectTest, RegexExcludeAndNamesSelectTopics) {
+  const std::string file = Temp("select.mcap");
+  Subprocess fixture({kFixture, "--domain", "84"});
+  ASSERT_TRUE(fixture.WaitForOutput("ready", 30s)) << fixture.err();
+  Subprocess record({kSaviour, "bag", "record", "-o", file, "--domain", "84",
+                     "/wire/std_msgs/Header", "--regex", "saviour_msgs/", "--exclude", "Map"});
+  const int expected = 15 - 2 + 1;  // 15 saviour_msgs types without MapSegment and
+                                    // SegmentMap, plus the Header named on the command line
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (Count(record.out(), "recording /wire/") < expected &&
+         std::chrono::steady_clock::now() < deadline) {
+    record.WaitForOutput("\x01", 1s);
+  }
+  std::this_thread::sleep_for(4s);
+  record.Signal(SIGINT);
+  ASSERT_EQ(record.Wait(30s), 0) << record.err();
+  EXPECT_EQ(Count(record.out(), "recording /wire/"), expected) << record.out();
+  EXPECT_EQ(Count(record.out(), "recording /wire/saviour_msgs/"), expected - 1);
+  EXPECT_EQ(Count(record.out(), "Map"), 0) << record.out();
+  EXPECT_EQ(Count(record.out(), "recording /wire/std_msgs/Header "), 1);
+  EXPECT_EQ(Count(record.out(), "recording /wire/sensor_msgs/"), 0);
+  std::remove(file.c_str());
+}
+
 // A recorder killed outright (SIGKILL: no chance to close the file) loses at most the last
 // flush interval: what it had for a second is on disk, `bag info` reads it, and `bag recover`
 // makes a complete file whose every message Foxglove decodes to what was sent.

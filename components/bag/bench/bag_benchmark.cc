@@ -236,7 +236,7 @@ int main(int argc, char** argv) {
   std::vector<double> scales = {1, 4, 8};
   std::string dir = "/tmp";
   std::string compression = "zstd";
-  int domain = 84;
+  int domain = 83;
   bool writer_only = true;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];

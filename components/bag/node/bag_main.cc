@@ -206,8 +206,9 @@ int main(int argc, char** argv) {
   std::string dds;
   auto* rec = app.add_subcommand("record", "record topics into an MCAP file");
   rec->add_option("-o,--output", record.output, "FILE.mcap")->required();
-  rec->add_option("--domain", record.domains, "DDS domain(s) to record (repeatable)")
-      ->check(CLI::Range(0, 232));
+  rec->add_option("--domain", record.domains, "DDS domain to record (repeat for more)")
+      ->check(CLI::Range(0, 232))
+      ->allow_extra_args(false);
   rec->add_option("topics", record.topics, "topics to record (default: all)");
   rec->add_flag("-a,--all", record.all, "record every topic");
   rec->add_option("-e,--regex", record.regex, "record topics matching this regular expression");
@@ -235,7 +236,7 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   ply->add_option("--duration", play.duration_s, "play S seconds")->check(CLI::PositiveNumber);
   ply->add_option("--topics", play.topics, "only these topics");
-  ply->add_option("--remap", remaps, "from:=to (repeatable)");
+  ply->add_option("--remap", remaps, "from:=to (repeatable)")->allow_extra_args(false);
   ply->add_flag("--clock", play.clock, "publish /clock from the recording's time");
   ply->add_option("--clock-hz", play.clock_hz, "/clock rate")->check(CLI::PositiveNumber);
   ply->add_option("--delay", play.delay_s, "wait S seconds for discovery before playing");
