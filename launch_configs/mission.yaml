@@ -4,7 +4,7 @@
 #   build/bin/saviour launch launch_configs/mission.yaml [robots:=2] [world:=...] [robot_dds:=cyclonedds]
 #
 # Robot k's onboard domain is domain_base + k, the station's is domain_base (docs/TOPICS.md).
-# Components join as they land (navigation, victims, routing, station: see the issues).
+# Components join as they land (victims, routing, station: see the issues).
 arguments:
   robots: {default: 3, description: "robots (1..4: each needs a start_robotK)"}
   world: $(dir)/worlds/collapsed_building.yaml
@@ -19,6 +19,7 @@ arguments:
   real_time_factor: 1
   duration: {default: 0, description: "simulated seconds, then the mission ends (0 = until Ctrl-C)"}
   seed: 1
+  navigation_mode: {default: explore, description: "explore (autonomous from the start) or idle"}
 
 components:
   - name: sim
@@ -40,4 +41,10 @@ robot_template:
              "$(word 3 $(arg start_$(robot)))"]
       domain: $(eval $(arg domain_base) + $(index))
       wait_for: [{topic: /clock}]
+      respawn: true
+    - name: navigation
+      executable: saviour-navigation
+      args: [node, --robot, $(robot), --use-sim-time, --mode, $(arg navigation_mode)]
+      domain: $(eval $(arg domain_base) + $(index))
+      wait_for: [{topic: /$(robot)/pose}]
       respawn: true

@@ -8,6 +8,7 @@
 
 #include <CLI/CLI.hpp>
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -75,6 +76,8 @@ int main(int argc, char** argv) {
                  "$SAVIOUR_RUNS_DIR)");
   app.add_flag("--check", check, "Read and validate the file, print the plan, start nothing");
   CLI11_PARSE(app, argc, argv);
+  // A closed terminal or pipe must not kill the launcher in the middle of a shutdown.
+  std::signal(SIGPIPE, SIG_IGN);
 
   auto arguments = saviour::launch::ParseArgumentAssignments(assignments);
   if (!arguments.ok()) {

@@ -229,5 +229,11 @@ int main(int argc, char** argv) {
   const double sim_s = sim.time_ns() * 1e-9;
   std::printf("simulated %.2f s in %.2f s wall time (real-time factor %.2f)\n", sim_s, wall_s,
               wall_s > 0 ? sim_s / wall_s : 0.0);
+  // The mission's outcome in one line, for people and scripts.
+  std::printf("explored %.1f m^2; collisions", sim.explored_area_m2());
+  for (int k = 0; k < sim.robot_count(); ++k) {
+    std::printf(" %s %u", sim.robot_id(k).c_str(), sim.truth(k).collisions);
+  }
+  std::printf("\n");
   return 0;
 }
