@@ -4,28 +4,14 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "saviour/dds/message_conversions.h"
+
 namespace saviour::simulator {
-
-builtin_interfaces::msg::Time ToTime(int64_t time_ns) {
-  builtin_interfaces::msg::Time t;
-  t.sec(static_cast<int32_t>(time_ns / 1'000'000'000));
-  t.nanosec(static_cast<uint32_t>(time_ns % 1'000'000'000));
-  return t;
-}
-
-geometry_msgs::msg::Quaternion YawToQuaternion(double yaw_rad) {
-  geometry_msgs::msg::Quaternion q;
-  q.x(0);
-  q.y(0);
-  q.z(std::sin(yaw_rad / 2));
-  q.w(std::cos(yaw_rad / 2));
-  return q;
-}
 
 void FillLaserScan(const Laser& laser, const std::vector<float>& ranges_m, int64_t stamp_ns,
                    const std::string& robot_id, double scan_period_s,
                    sensor_msgs::msg::LaserScan* scan) {
-  scan->header().stamp(ToTime(stamp_ns));
+  scan->header().stamp(dds::StampFromNs(stamp_ns));
   scan->header().frame_id(robot_id + "/laser");
   const LaserOptions& o = laser.options();
   scan->angle_min(static_cast<float>(laser.angle_min_rad()));
@@ -43,13 +29,13 @@ void FillLaserScan(const Laser& laser, const std::vector<float>& ranges_m, int64
 nav_msgs::msg::Odometry ToOdometry(const Odometry& odometry, int64_t stamp_ns,
                                    const std::string& robot_id) {
   nav_msgs::msg::Odometry msg;
-  msg.header().stamp(ToTime(stamp_ns));
+  msg.header().stamp(dds::StampFromNs(stamp_ns));
   msg.header().frame_id(robot_id + "/odom");
   msg.child_frame_id(robot_id + "/base_link");
   const Pose2& p = odometry.pose();
   msg.pose().pose().position().x(p.x_m);
   msg.pose().pose().position().y(p.y_m);
-  msg.pose().pose().orientation(YawToQuaternion(p.yaw_rad));
+  msg.pose().pose().orientation(dds::QuaternionFromYaw(p.yaw_rad));
   // Diagonal covariances of the order of the noise model; z, roll and pitch are fixed.
   std::array<double, 36> pose_cov{};
   pose_cov[0] = pose_cov[7] = 0.01;
@@ -69,7 +55,7 @@ sensor_msgs::msg::BatteryState ToBatteryState(const Battery& battery, int64_t st
                                               const std::string& robot_id) {
   namespace constants = sensor_msgs::msg::BatteryState_Constants;
   sensor_msgs::msg::BatteryState msg;
-  msg.header().stamp(ToTime(stamp_ns));
+  msg.header().stamp(dds::StampFromNs(stamp_ns));
   msg.header().frame_id(robot_id + "/base_link");
   msg.voltage(static_cast<float>(battery.voltage_v()));
   msg.temperature(NAN);
@@ -91,7 +77,7 @@ saviour_msgs::msg::SignalMatrix ToSignalMatrix(const std::vector<std::string>& n
                                                const std::vector<float>& delivery_ratio,
                                                double cutoff_dbm, int64_t stamp_ns) {
   saviour_msgs::msg::SignalMatrix msg;
-  msg.header().stamp(ToTime(stamp_ns));
+  msg.header().stamp(dds::StampFromNs(stamp_ns));
   msg.header().frame_id("world");
   msg.node_ids(node_ids);
   msg.link_cutoff_dbm(static_cast<float>(cutoff_dbm));
@@ -102,7 +88,7 @@ saviour_msgs::msg::SignalMatrix ToSignalMatrix(const std::vector<std::string>& n
 
 saviour_msgs::msg::GroundTruth ToGroundTruth(const Simulation& simulation, int64_t stamp_ns) {
   saviour_msgs::msg::GroundTruth msg;
-  msg.header().stamp(ToTime(stamp_ns));
+  msg.header().stamp(dds::StampFromNs(stamp_ns));
   msg.header().frame_id("world");
   for (int k = 0; k < simulation.robot_count(); ++k) {
     const DriveState& truth = simulation.truth(k);
@@ -110,7 +96,7 @@ saviour_msgs::msg::GroundTruth ToGroundTruth(const Simulation& simulation, int64
     robot.robot_id(simulation.robot_id(k));
     robot.pose().position().x(truth.pose.x_m);
     robot.pose().position().y(truth.pose.y_m);
-    robot.pose().orientation(YawToQuaternion(truth.pose.yaw_rad));
+    robot.pose().orientation(dds::QuaternionFromYaw(truth.pose.yaw_rad));
     robot.twist().linear().x(truth.linear_mps);
     robot.twist().angular().z(truth.angular_radps);
     robot.collisions(truth.collisions);
@@ -133,7 +119,7 @@ saviour_msgs::msg::GroundTruth ToGroundTruth(const Simulation& simulation, int64
 sensor_msgs::msg::Image ToImage(const RgbImage& image, int64_t stamp_ns,
                                 const std::string& robot_id) {
   sensor_msgs::msg::Image msg;
-  msg.header().stamp(ToTime(stamp_ns));
+  msg.header().stamp(dds::StampFromNs(stamp_ns));
   msg.header().frame_id(robot_id + "/camera");
   msg.width(static_cast<uint32_t>(image.width));
   msg.height(static_cast<uint32_t>(image.height));
@@ -147,7 +133,7 @@ sensor_msgs::msg::Image ToImage(const RgbImage& image, int64_t stamp_ns,
 sensor_msgs::msg::CompressedImage ToCompressedImage(const RgbImage& image, int64_t stamp_ns,
                                                     const std::string& robot_id, int quality) {
   sensor_msgs::msg::CompressedImage msg;
-  msg.header().stamp(ToTime(stamp_ns));
+  msg.header().stamp(dds::StampFromNs(stamp_ns));
   msg.header().frame_id(robot_id + "/camera");
   msg.format("jpeg");
   const cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));

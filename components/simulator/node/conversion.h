@@ -12,9 +12,6 @@
 
 namespace saviour::simulator {
 
-builtin_interfaces::msg::Time ToTime(int64_t time_ns);
-geometry_msgs::msg::Quaternion YawToQuaternion(double yaw_rad);
-
 // Fills `scan` in place (its ranges buffer is reused). frame_id "<robot>/laser".
 void FillLaserScan(const Laser& laser, const std::vector<float>& ranges_m, int64_t stamp_ns,
                    const std::string& robot_id, double scan_period_s,

@@ -17,18 +17,6 @@ World Room() {
   return world;
 }
 
-TEST(ConversionTest, TimeSplitsSecondsAndNanoseconds) {
-  const auto t = ToTime(12'345'678'901);
-  EXPECT_EQ(t.sec(), 12);
-  EXPECT_EQ(t.nanosec(), 345'678'901u);
-}
-
-TEST(ConversionTest, YawToQuaternion) {
-  const auto q = YawToQuaternion(M_PI / 2);
-  EXPECT_NEAR(q.z(), std::sqrt(0.5), 1e-12);
-  EXPECT_NEAR(q.w(), std::sqrt(0.5), 1e-12);
-}
-
 TEST(ConversionTest, LaserScanDescribesTheBeams) {
   const Laser laser(LaserOptions{});
   sensor_msgs::msg::LaserScan scan;

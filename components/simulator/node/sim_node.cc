@@ -4,6 +4,7 @@
 #include <thread>
 
 #include "conversion.h"
+#include "saviour/dds/message_conversions.h"
 
 namespace saviour::simulator {
 
@@ -139,7 +140,7 @@ double SimNode::Run() {
 
 void SimNode::OnClock(int64_t time_ns) {
   rosgraph_msgs::msg::Clock clock;
-  clock.clock(ToTime(time_ns));
+  clock.clock(dds::StampFromNs(time_ns));
   for (Domain& domain : domains_) {
     Report(domain.clock->Publish(clock), "/clock");
   }
