@@ -77,3 +77,13 @@ endif()
 saviour_test(simulator_process_test SRCS simulator/simulator_process_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 90)
 add_dependencies(simulator_process_test saviour-sim saviour)
+
+# Victim detection in a simulated mission: simulator, detector node, the ground-truth pose
+# fixture (standing in for SLAM) and a scripted driver, as processes (domains 85-86).
+saviour_executable(ground_truth_pose_fixture SRCS victims/ground_truth_pose_fixture_main.cc
+                   DEPS saviour_dds CLI11::CLI11)
+set_target_properties(ground_truth_pose_fixture PROPERTIES
+                      RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+saviour_test(victim_process_test SRCS victims/victim_process_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 180)
+add_dependencies(victim_process_test saviour-sim saviour-victims saviour ground_truth_pose_fixture)

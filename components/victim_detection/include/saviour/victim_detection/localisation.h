@@ -1,0 +1,86 @@
+// Localisation of a victim hypothesis: image column -> bearing (camera intrinsics and mount)
+// -> range (the figure's apparent size or its floor contact, bounded by the laser range along
+// that bearing: a victim cannot be behind the wall the laser sees) -> robot frame -> map frame
+// (the robot's pose). Pure functions; thread-safe.
+#ifndef SAVIOUR_VICTIM_DETECTION_LOCALISATION_H_
+#define SAVIOUR_VICTIM_DETECTION_LOCALISATION_H_
+
+#include <optional>
+#include <vector>
+
+#include "saviour/dds/status.h"
+#include "saviour/victim_detection/body_parts.h"
+
+namespace saviour::victims {
+
+struct Point2 {
+  double x = 0, y = 0;
+};
+
+// A planar pose: position in m, yaw in rad counter-clockwise from +x.
+struct Pose2D {
+  double x = 0, y = 0, yaw = 0;
+};
+
+// A pinhole camera looking level along the robot's x axis (optical frame: z forward, x right,
+// y down), mounted `mount_forward_m` ahead of the robot's centre, `height_m` above the floor.
+struct CameraModel {
+  int width = 320, height = 240;
+  double fx = 0, fy = 0, cx = 0, cy = 0;  // pixels (CameraInfo K)
+  double height_m = 0.8;
+  double mount_forward_m = 0.2;
+  // The simulator's camera: square pixels, principal point at the image centre.
+  static CameraModel FromHorizontalFov(int width, int height, double horizontal_fov_rad,
+                                       double height_m, double mount_forward_m);
+};
+
+// A laser scan in the robot frame: beam i at angle_min + i * increment (counter-clockwise),
+// from a laser `mount_forward_m` ahead of the robot's centre.
+struct ScanView {
+  double angle_min_rad = 0, angle_increment_rad = 0;
+  double range_min_m = 0, range_max_m = 0;
+  double mount_forward_m = 0;
+  std::vector<float> ranges_m;
+};
+
+struct LocalisationOptions {
+  double upright_width_m = 0.58;  // head-and-shoulders width of an upright victim
+  double lying_length_m = 1.7;    // a lying victim's length ...
+  double lying_height_m = 0.4;    // ... and height on its side
+  double max_range_m = 8.0;       // farther estimates are rejected
+  // An estimate more than this beyond the laser's range along its bearing is pulled back to
+  // that range. Not less: the laser also hits low obstacles that hide only a victim's legs.
+  double laser_margin_m = 1.0;
+};
+
+struct VictimFix {
+  double bearing_rad = 0;  // robot frame, from the camera, left positive
+  double depth_m = 0;      // along the optical axis
+  double range_m = 0;      // from the robot's centre
+  Point2 robot;            // robot frame (x forward, y left)
+  Point2 map;
+  bool laser_limited = false;  // the laser range along the bearing cut the estimate
+};
+
+// Bearing of image column `u` (pixels, left positive), in the camera's frame.
+double ColumnBearing(const CameraModel& camera, double u);
+// Depth of an object `width_m` wide that spans `width_px` columns.
+double DepthFromWidth(const CameraModel& camera, double width_px, double width_m);
+// Depth of the floor seen at image row `v`; nullopt at or above the horizon.
+std::optional<double> DepthFromFloorRow(const CameraModel& camera, double v);
+// Point `depth_m` along the ray of column `u`, in the robot frame.
+Point2 RobotFromCamera(const CameraModel& camera, double u, double depth_m);
+Point2 MapFromRobot(const Pose2D& map_from_robot, const Point2& robot);
+// The laser's range along the robot-frame bearing `bearing_rad` seen from the laser (smallest
+// valid return of the three nearest beams); nullopt outside the scan or with no valid return.
+std::optional<double> LaserRangeAlong(const ScanView& scan, double bearing_rad);
+
+// Localises one hypothesis. Fails (with the reason) on a degenerate box or a camera model
+// without intrinsics, or when the estimate is beyond max_range_m.
+Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& hypothesis,
+                           const Pose2D& map_from_robot, const ScanView* scan,
+                           const LocalisationOptions& options);
+
+}  // namespace saviour::victims
+
+#endif  // SAVIOUR_VICTIM_DETECTION_LOCALISATION_H_

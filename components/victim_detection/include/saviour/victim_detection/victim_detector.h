@@ -1,0 +1,86 @@
+// VictimDetector: the whole per-frame pipeline of paper section 4 on one RGB image — skin
+// regions (SkinModel), body-part candidates (our trained HOG detectors, OpenCV's stock
+// cascades; with skin gating, the trained detectors too only look near skin), and their
+// combination into victim hypotheses; faces are only looked for near skin. Bad images (empty, wrong
+// type, too small) are rejected with a Status. Detect is not thread-safe (the cascades keep scratch
+// state).
+#ifndef SAVIOUR_VICTIM_DETECTION_VICTIM_DETECTOR_H_
+#define SAVIOUR_VICTIM_DETECTION_VICTIM_DETECTOR_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "saviour/victim_detection/body_parts.h"
+#include "saviour/victim_detection/hog_detector.h"
+#include "saviour/victim_detection/skin_model.h"
+
+namespace saviour::victims {
+
+struct DetectorOptions {
+  bool skin_gating = true;         // the trained detectors only look around skin regions
+  bool trained = true;             // our HOG + SVM detectors
+  bool stock_faces = true;         // Haar frontal, LBP profile faces: near skin (as the paper
+                                   // does) with the trained detectors, else in the whole image
+  bool stock_bodies = false;       // Haar upper/full/lower body (slow, weak on our victims)
+  double upright_threshold = 1.0;  // SVM margins above which a window is a candidate
+  double lying_threshold = 1.0;
+  double hog_scale = 1.1;  // pyramid step
+  int hog_stride_px = 4;   // window step
+  CombinerOptions combiner;
+};
+
+// The file names under a models folder.
+struct ModelFiles {
+  static constexpr const char* kSkin = "skin_model.yml.gz";
+  static constexpr const char* kUpright = "upright_hog.yml.gz";
+  static constexpr const char* kLying = "lying_hog.yml.gz";
+};
+
+struct FrameDetections {
+  std::vector<VictimHypothesis> victims;
+  std::vector<SkinRegion> skin;
+  std::vector<PartCandidate> parts;
+  // Where the time went, in ms.
+  double skin_ms = 0, upright_ms = 0, lying_ms = 0, faces_ms = 0, bodies_ms = 0;
+};
+
+class VictimDetector {
+ public:
+  // Loads what `options` needs: the skin model and trained detectors from `models_dir`, the
+  // stock cascades from the opencv-data folders. An error names the file.
+  static Result<std::unique_ptr<VictimDetector>> Create(const DetectorOptions& options,
+                                                        const std::string& models_dir,
+                                                        const std::string& haar_dir,
+                                                        const std::string& lbp_dir);
+  // From models in memory (tests, training); cascades optional.
+  static Result<std::unique_ptr<VictimDetector>> FromModels(const DetectorOptions& options,
+                                                            SkinModel skin, HogDetector upright,
+                                                            HogDetector lying,
+                                                            const std::string& haar_dir = "",
+                                                            const std::string& lbp_dir = "");
+
+  // Detects victims in `rgb` (CV_8UC3, R-G-B order, at least 32x32).
+  Result<FrameDetections> Detect(const cv::Mat& rgb);
+
+  const DetectorOptions& options() const { return options_; }
+  DetectorOptions& mutable_options() { return options_; }
+  const SkinModel& skin() const { return skin_; }
+
+ private:
+  VictimDetector() = default;
+  DetectorOptions options_;
+  SkinModel skin_;
+  HogDetector upright_, lying_;
+  std::optional<StockCascades> cascades_;
+};
+
+// The OpenCV ROI around a skin region where a face, head-and-shoulders or lying figure that
+// contains it can be, clipped to `image`.
+cv::Rect UprightSearchArea(const cv::Rect& skin, const cv::Size& image);
+cv::Rect LyingSearchArea(const cv::Rect& skin, const cv::Size& image);
+
+}  // namespace saviour::victims
+
+#endif  // SAVIOUR_VICTIM_DETECTION_VICTIM_DETECTOR_H_

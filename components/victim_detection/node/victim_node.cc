@@ -1,0 +1,273 @@
+#include "victim_node.h"
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include "conversion.h"
+
+#ifndef SAVIOUR_SOURCE_DIR
+#define SAVIOUR_SOURCE_DIR "."
+#endif
+#ifndef SAVIOUR_HAARCASCADES_DIR
+#define SAVIOUR_HAARCASCADES_DIR "/usr/share/opencv4/haarcascades"
+#endif
+
+namespace saviour::victims {
+
+Status ApplyParameters(const dds::Parameters& parameters, VictimNodeOptions* o) {
+  std::map<std::string, double*> doubles = {
+      {"camera.horizontal_fov_rad", &o->horizontal_fov_rad},
+      {"camera.height_m", &o->camera_height_m},
+      {"camera.mount_forward_m", &o->camera_forward_m},
+      {"laser.mount_forward_m", &o->laser_forward_m},
+      {"max_pose_gap_s", &o->max_pose_gap_s},
+      {"detector.upright_threshold", &o->detector.upright_threshold},
+      {"detector.lying_threshold", &o->detector.lying_threshold},
+      {"detector.min_confidence", &o->detector.combiner.min_confidence},
+      {"tracker.gate_m", &o->tracker.gate_m},
+      {"tracker.probable_confidence", &o->tracker.probable_confidence},
+      {"tracker.definite_confidence", &o->tracker.definite_confidence},
+      {"tracker.candidate_timeout_s", &o->tracker.candidate_timeout_s},
+      {"tracker.republish_shift_m", &o->tracker.republish_shift_m},
+      {"localisation.max_range_m", &o->localisation.max_range_m},
+  };
+  std::map<std::string, int*> ints = {{"tracker.probable_hits", &o->tracker.probable_hits},
+                                      {"tracker.definite_hits", &o->tracker.definite_hits},
+                                      {"jpeg_quality", &o->jpeg_quality}};
+  std::map<std::string, bool*> bools = {{"detector.skin_gating", &o->detector.skin_gating},
+                                        {"detector.stock_faces", &o->detector.stock_faces},
+                                        {"detector.stock_bodies", &o->detector.stock_bodies}};
+  for (const auto& [name, value] : parameters.values()) {
+    (void)value;
+    if (auto d = doubles.find(name); d != doubles.end()) {
+      auto v = parameters.Get<double>(name, *d->second);
+      if (!v.ok()) return v.status();
+      if (!std::isfinite(v.value())) return Status::Error("parameter '" + name + "': not finite");
+      *d->second = v.value();
+    } else if (auto i = ints.find(name); i != ints.end()) {
+      auto v = parameters.Get<int>(name, *i->second);
+      if (!v.ok()) return v.status();
+      *i->second = v.value();
+    } else if (auto b = bools.find(name); b != bools.end()) {
+      auto v = parameters.Get<bool>(name, *b->second);
+      if (!v.ok()) return v.status();
+      *b->second = v.value();
+    } else {
+      return Status::Error("unknown parameter '" + name +
+                           "' (see components/victim_detection/README.md)");
+    }
+  }
+  if (!(o->horizontal_fov_rad > 0.1 && o->horizontal_fov_rad < 3.0)) {
+    return Status::Error("camera.horizontal_fov_rad must be in (0.1, 3.0)");
+  }
+  if (o->tracker.probable_hits < 1 || o->tracker.definite_hits < o->tracker.probable_hits) {
+    return Status::Error("need 1 <= tracker.probable_hits <= tracker.definite_hits");
+  }
+  return Status();
+}
+
+VictimNode::VictimNode(const VictimNodeOptions& options)
+    : options_(options), tracker_(options.robot, options.tracker) {}
+
+Result<std::unique_ptr<VictimNode>> VictimNode::Create(const VictimNodeOptions& options) {
+  std::unique_ptr<VictimNode> n(new VictimNode(options));
+  if (Status s = n->Init(); !s.ok()) return s;
+  return n;
+}
+
+Status VictimNode::Init() {
+  auto detector = VictimDetector::Create(options_.detector, options_.models_dir, options_.haar_dir,
+                                         options_.lbp_dir);
+  if (!detector.ok()) return detector.status();
+  detector_ = std::move(detector).value();
+  dds::NodeOptions node_options = options_.node;
+  node_options.name = "victim_detection";
+  node_options.namespace_ = "/" + options_.robot;
+  auto node = dds::Node::Create(node_options);
+  if (!node.ok()) return node.status();
+  node_ = std::move(node).value();
+  const std::string prefix = "/" + options_.robot;
+  auto publisher =
+      node_->CreatePublisher<saviour_msgs::msg::VictimReport>(prefix + "/victims", "events");
+  if (!publisher.ok()) return publisher.status();
+  reports_publisher_ = publisher.value();
+  auto image = node_->CreateSubscription<sensor_msgs::msg::Image>(
+      prefix + "/camera/image", "sensor_data",
+      [this](const sensor_msgs::msg::Image& m, const dds::SampleInfo&) { OnImage(m); });
+  if (!image.ok()) return image.status();
+  subscriptions_.push_back(image.value());
+  auto pose = node_->CreateSubscription<geometry_msgs::msg::PoseStamped>(
+      prefix + "/pose", "state",
+      [this](const geometry_msgs::msg::PoseStamped& m, const dds::SampleInfo&) { OnPose(m); });
+  if (!pose.ok()) return pose.status();
+  subscriptions_.push_back(pose.value());
+  auto scan = node_->CreateSubscription<sensor_msgs::msg::LaserScan>(
+      prefix + "/scan", "sensor_data",
+      [this](const sensor_msgs::msg::LaserScan& m, const dds::SampleInfo&) { OnScan(m); });
+  if (!scan.ok()) return scan.status();
+  subscriptions_.push_back(scan.value());
+  std::vector<std::string> foreign = {"/station/victims"};
+  for (const auto& peer : options_.peers) foreign.push_back("/" + peer + "/victims");
+  for (const auto& topic : foreign) {
+    auto sub = node_->CreateSubscription<saviour_msgs::msg::VictimReport>(
+        topic, "events", [this](const saviour_msgs::msg::VictimReport& m, const dds::SampleInfo&) {
+          OnForeignReport(m);
+        });
+    if (!sub.ok()) return sub.status();
+    subscriptions_.push_back(sub.value());
+  }
+  node_->logger().Info("detecting victims in {}/camera/image (skin gating {}), reporting on {}",
+                       prefix, options_.detector.skin_gating ? "on" : "off", prefix + "/victims");
+  return Status();
+}
+
+void VictimNode::OnPose(const geometry_msgs::msg::PoseStamped& msg) {
+  auto pose = PoseFromMessage(msg);
+  if (!pose.ok()) {
+    node_->logger().Warn("{}/pose: {}; ignored", "/" + options_.robot, pose.status().message());
+    return;
+  }
+  const int64_t stamp = StampNs(msg.header().stamp());
+  if (!poses_.empty() && stamp < poses_.back().first) poses_.clear();  // time went backwards
+  poses_.push_back({stamp, pose.value()});
+  while (poses_.size() > 100) poses_.pop_front();
+}
+
+void VictimNode::OnScan(const sensor_msgs::msg::LaserScan& msg) {
+  scan_ = ScanFromMessage(msg, options_.laser_forward_m);
+}
+
+void VictimNode::OnForeignReport(const saviour_msgs::msg::VictimReport& report) {
+  if (report.robot_id() == options_.robot) return;
+  const double x = report.position().x(), y = report.position().y();
+  if (!std::isfinite(x) || !std::isfinite(y) || report.victim_id().empty()) return;
+  tracker_.AddForeignReport(report.victim_id(), {x, y}, report.confidence(),
+                            StampNs(report.header().stamp()));
+}
+
+void VictimNode::OnImage(const sensor_msgs::msg::Image& msg) {
+  ++images_;
+  auto rgb = ImageToRgb(msg);
+  if (!rgb.ok()) {
+    ++rejected_images_;
+    node_->logger().Warn("camera image rejected: {}", rgb.status().message());
+    return;
+  }
+  const int64_t stamp = StampNs(msg.header().stamp());
+  // The pose nearest in time to the image.
+  const Pose2D* pose = nullptr;
+  int64_t best_gap = INT64_MAX;
+  for (const auto& [t, p] : poses_) {
+    const int64_t gap = std::llabs(t - stamp);
+    if (gap < best_gap) {
+      best_gap = gap;
+      pose = &p;
+    }
+  }
+  if (!pose || best_gap * 1e-9 > options_.max_pose_gap_s) {
+    node_->logger().Debug("no pose within {} s of the image; skipped", options_.max_pose_gap_s);
+    return;
+  }
+  auto detections = detector_->Detect(rgb.value());
+  if (!detections.ok()) {
+    ++rejected_images_;
+    node_->logger().Warn("camera image rejected: {}", detections.status().message());
+    return;
+  }
+  const cv::Mat& image = rgb.value();
+  const CameraModel camera =
+      CameraModel::FromHorizontalFov(image.cols, image.rows, options_.horizontal_fov_rad,
+                                     options_.camera_height_m, options_.camera_forward_m);
+  std::vector<Observation> observations;
+  for (const auto& h : detections.value().victims) {
+    auto fix = Localise(camera, h, *pose, scan_ ? &*scan_ : nullptr, options_.localisation);
+    if (!fix.ok()) continue;
+    observations.push_back(
+        {fix.value().map, h.confidence, h.evidence, fix.value().range_m, h.Summary()});
+  }
+  for (size_t index : tracker_.AddFrame(observations, stamp)) {
+    const TrackedVictim& v = tracker_.victims()[index];
+    const auto report = ToVictimReport(v, options_.robot, stamp, image, options_.jpeg_quality);
+    if (Status s = reports_publisher_->Publish(report); !s.ok()) {
+      node_->logger().Error("cannot publish victim report: {}", s.message());
+      continue;
+    }
+    tracker_.MarkReported(index);
+    ++reports_;
+    node_->logger().Info("victim {} at ({:.2f}, {:.2f}) confidence {:.2f}: {}", v.id, v.position.x,
+                         v.position.y, v.confidence, report.detector());
+  }
+}
+
+namespace {
+
+struct CommandLine {
+  std::string robot = "robot1";
+  std::string models = std::string(SAVIOUR_SOURCE_DIR) + "/components/victim_detection/models";
+  std::string haar = SAVIOUR_HAARCASCADES_DIR;
+  std::string peers;
+  bool no_gating = false;
+};
+CommandLine& Line() {
+  static CommandLine line;
+  return line;
+}
+
+}  // namespace
+
+void add_node_options(CLI::App* app) {
+  CommandLine& c = Line();
+  app->add_option("--robot", c.robot, "Robot id: topics /<robot>/...")->capture_default_str();
+  app->add_option("--models", c.models, "Folder of the trained models")->capture_default_str();
+  app->add_option("--haar-dir", c.haar, "opencv-data Haar cascades")->capture_default_str();
+  app->add_option("--peers", c.peers, "Other robots whose reports to fuse, comma-separated");
+  app->add_flag("--no-skin-gating", c.no_gating, "Search whole images, not only near skin");
+  app->footer(
+      "Node arguments: --domain D --use-sim-time --dds VENDOR --qos-file F --params-file F\n"
+      "-p name:=value --log-level L. Parameters: components/victim_detection/README.md.");
+}
+
+int RunVictimNode(const char* argv0, const std::vector<std::string>& remaining) {
+  const CommandLine& c = Line();
+  std::vector<const char*> node_argv{argv0};
+  for (const auto& e : remaining) node_argv.push_back(e.c_str());
+  dds::NodeOptions defaults;
+  defaults.name = "victim_detection";
+  auto node_options =
+      dds::ParseNodeArguments(static_cast<int>(node_argv.size()), node_argv.data(), defaults);
+  if (!node_options.ok()) {
+    std::cerr << "error: " << node_options.status().message() << "\n";
+    return 2;
+  }
+  VictimNodeOptions options;
+  options.robot = c.robot;
+  options.models_dir = c.models;
+  options.haar_dir = c.haar;
+  options.lbp_dir = (std::filesystem::path(c.haar).parent_path() / "lbpcascades").string();
+  options.detector.skin_gating = !c.no_gating;
+  std::stringstream peers(c.peers);
+  for (std::string peer; std::getline(peers, peer, ',');) {
+    if (!peer.empty()) options.peers.push_back(peer);
+  }
+  if (Status s = ApplyParameters(node_options.value().parameters, &options); !s.ok()) {
+    std::cerr << "error: " << s.message() << "\n";
+    return 2;
+  }
+  options.node = std::move(node_options).value();
+  auto node = VictimNode::Create(options);
+  if (!node.ok()) {
+    std::cerr << "error: " << node.status().message() << "\n";
+    return 1;
+  }
+  std::printf("victim detection for %s on domain %d\n", options.robot.c_str(),
+              node.value()->node().domain_id());
+  std::fflush(stdout);
+  node.value()->node().executor().Spin();
+  std::printf("%d images, %d rejected, %d reports\n", node.value()->images(),
+              node.value()->rejected_images(), node.value()->reports());
+  return 0;
+}
+
+}  // namespace saviour::victims

@@ -1,0 +1,81 @@
+// VictimNode: the detector on DDS for one robot. Subscribes /<robot>/camera/image,
+// /<robot>/scan and /<robot>/pose (map frame, from SLAM), runs VictimDetector on each image,
+// localises each hypothesis with the pose nearest in time to the image and the latest scan,
+// fuses detections (VictimTracker, also with /<peer>/victims and /station/victims) and
+// publishes /<robot>/victims VictimReports (events QoS). All callbacks run on the node's
+// executor thread; not thread-safe otherwise.
+#ifndef SAVIOUR_VICTIM_DETECTION_NODE_VICTIM_NODE_H_
+#define SAVIOUR_VICTIM_DETECTION_NODE_VICTIM_NODE_H_
+
+#include <CLI/CLI.hpp>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "saviour/dds/generated_types.h"
+#include "saviour/dds/node.h"
+#include "saviour/victim_detection/localisation.h"
+#include "saviour/victim_detection/victim_detector.h"
+#include "saviour/victim_detection/victim_tracker.h"
+
+namespace saviour::victims {
+
+struct VictimNodeOptions {
+  std::string robot = "robot1";
+  std::string models_dir, haar_dir, lbp_dir;
+  std::vector<std::string> peers;  // other robots whose reports we fuse with
+  DetectorOptions detector;
+  TrackerOptions tracker;
+  LocalisationOptions localisation;
+  double horizontal_fov_rad = 1.0471975511965976;  // the simulator camera's
+  double camera_height_m = 0.8;
+  double camera_forward_m = 0.2;
+  double laser_forward_m = 0.0;
+  double max_pose_gap_s = 0.25;  // an image without a pose this close in time is skipped
+  int jpeg_quality = 80;
+  dds::NodeOptions node;
+};
+
+// Fills the tuning parameters (-p name:=value) into `options`; unknown names are an error.
+Status ApplyParameters(const dds::Parameters& parameters, VictimNodeOptions* options);
+
+class VictimNode {
+ public:
+  static Result<std::unique_ptr<VictimNode>> Create(const VictimNodeOptions& options);
+
+  dds::Node& node() { return *node_; }
+  const VictimTracker& tracker() const { return tracker_; }
+  int images() const { return images_; }
+  int rejected_images() const { return rejected_images_; }
+  int reports() const { return reports_; }
+
+  // The callbacks (public for tests on the fake backend).
+  void OnImage(const sensor_msgs::msg::Image& image);
+  void OnPose(const geometry_msgs::msg::PoseStamped& pose);
+  void OnScan(const sensor_msgs::msg::LaserScan& scan);
+  void OnForeignReport(const saviour_msgs::msg::VictimReport& report);
+
+ private:
+  explicit VictimNode(const VictimNodeOptions& options);
+  Status Init();
+
+  VictimNodeOptions options_;
+  std::unique_ptr<dds::Node> node_;
+  std::unique_ptr<VictimDetector> detector_;
+  VictimTracker tracker_;
+  std::deque<std::pair<int64_t, Pose2D>> poses_;  // (stamp, pose), oldest first
+  std::optional<ScanView> scan_;
+  std::shared_ptr<dds::Publisher<saviour_msgs::msg::VictimReport>> reports_publisher_;
+  std::vector<std::shared_ptr<void>> subscriptions_;
+  int images_ = 0, rejected_images_ = 0, reports_ = 0;
+};
+
+// The `node` subcommand: its options on `app`, and running it with the remaining arguments
+// (the standard node arguments). Returns the process exit code.
+void add_node_options(CLI::App* app);
+int RunVictimNode(const char* argv0, const std::vector<std::string>& remaining);
+
+}  // namespace saviour::victims
+
+#endif  // SAVIOUR_VICTIM_DETECTION_NODE_VICTIM_NODE_H_

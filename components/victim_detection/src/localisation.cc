@@ -1,0 +1,104 @@
+#include "saviour/victim_detection/localisation.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace saviour::victims {
+
+CameraModel CameraModel::FromHorizontalFov(int width, int height, double horizontal_fov_rad,
+                                           double height_m, double mount_forward_m) {
+  CameraModel c;
+  c.width = width;
+  c.height = height;
+  c.fx = c.fy = (width / 2.0) / std::tan(horizontal_fov_rad / 2);
+  // Pixel centres: column u covers [u, u + 1), so the optical axis is at (w - 1) / 2.
+  c.cx = width / 2.0 - 0.5;
+  c.cy = height / 2.0 - 0.5;
+  c.height_m = height_m;
+  c.mount_forward_m = mount_forward_m;
+  return c;
+}
+
+double ColumnBearing(const CameraModel& camera, double u) {
+  return std::atan2(camera.cx - u, camera.fx);
+}
+
+double DepthFromWidth(const CameraModel& camera, double width_px, double width_m) {
+  return camera.fx * width_m / width_px;
+}
+
+std::optional<double> DepthFromFloorRow(const CameraModel& camera, double v) {
+  if (v <= camera.cy + 1) return std::nullopt;
+  return camera.height_m * camera.fy / (v - camera.cy);
+}
+
+Point2 RobotFromCamera(const CameraModel& camera, double u, double depth_m) {
+  return {camera.mount_forward_m + depth_m, depth_m * (camera.cx - u) / camera.fx};
+}
+
+Point2 MapFromRobot(const Pose2D& pose, const Point2& p) {
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  return {pose.x + c * p.x - s * p.y, pose.y + s * p.x + c * p.y};
+}
+
+std::optional<double> LaserRangeAlong(const ScanView& scan, double bearing_rad) {
+  if (scan.ranges_m.empty() || !(scan.angle_increment_rad > 0)) return std::nullopt;
+  const double index = (bearing_rad - scan.angle_min_rad) / scan.angle_increment_rad;
+  const int n = static_cast<int>(scan.ranges_m.size());
+  const int centre = static_cast<int>(std::lround(index));
+  if (centre < 0 || centre >= n) return std::nullopt;
+  std::optional<double> best;
+  for (int i = std::max(0, centre - 1); i <= std::min(n - 1, centre + 1); ++i) {
+    const double r = scan.ranges_m[i];
+    if (!std::isfinite(r) || r < scan.range_min_m || r > scan.range_max_m) continue;
+    if (!best || r < *best) best = r;
+  }
+  return best;
+}
+
+Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& h, const Pose2D& pose,
+                           const ScanView* scan, const LocalisationOptions& options) {
+  if (!(camera.fx > 0 && camera.fy > 0)) return Status::Error("localise: camera has no intrinsics");
+  const cv::Rect2d& box = h.anchor_box;
+  if (!(box.width >= 2 && box.height >= 2) || !std::isfinite(box.x) || !std::isfinite(box.y)) {
+    return Status::Error("localise: degenerate box");
+  }
+  if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
+    return Status::Error("localise: robot pose is not finite");
+  }
+  double depth;
+  if (h.pose == BodyPose::kUpright) {
+    depth = DepthFromWidth(camera, box.width, options.upright_width_m);
+  } else {
+    // Lying on the floor: its height and where it touches the floor both tell the depth;
+    // a box cut by the image border only has the latter.
+    const double from_height = camera.fy * options.lying_height_m / box.height;
+    const auto from_floor = DepthFromFloorRow(camera, box.y + box.height);
+    depth = from_floor ? 0.5 * (from_height + *from_floor) : from_height;
+  }
+  const double u = box.x + box.width / 2 - 0.5;  // pixel-centre convention of CameraModel
+  VictimFix fix;
+  fix.bearing_rad = ColumnBearing(camera, u);
+  fix.depth_m = depth;
+  fix.robot = RobotFromCamera(camera, u, depth);
+  if (scan) {
+    const double lx = fix.robot.x - scan->mount_forward_m, ly = fix.robot.y;
+    const double laser_bearing = std::atan2(ly, lx), distance = std::hypot(lx, ly);
+    if (auto wall = LaserRangeAlong(*scan, laser_bearing);
+        wall && distance > *wall + options.laser_margin_m) {
+      // In front of what the laser sees along that bearing, not behind it.
+      const double k = *wall / distance;
+      fix.robot = {scan->mount_forward_m + lx * k, ly * k};
+      fix.depth_m = fix.robot.x - camera.mount_forward_m;
+      fix.laser_limited = true;
+    }
+  }
+  fix.range_m = std::hypot(fix.robot.x, fix.robot.y);
+  if (!(fix.range_m <= options.max_range_m)) {
+    return Status::Error("localise: estimate beyond max_range_m");
+  }
+  fix.map = MapFromRobot(pose, fix.robot);
+  return fix;
+}
+
+}  // namespace saviour::victims

@@ -1,0 +1,123 @@
+#include "saviour/victim_detection/localisation.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace saviour::victims {
+namespace {
+
+const CameraModel kCamera = CameraModel::FromHorizontalFov(320, 240, M_PI / 3, 0.8, 0.2);
+
+// The head-and-shoulders box the simulator's camera draws for an upright victim 0.58 m wide
+// at (x, y) in the robot frame.
+VictimHypothesis UprightAt(double x, double y) {
+  const double z = x - kCamera.mount_forward_m;
+  const double u = kCamera.cx - kCamera.fx * y / z, half = kCamera.fx * 0.58 / 2 / z;
+  VictimHypothesis h;
+  h.pose = BodyPose::kUpright;
+  h.anchor_box = {u - half + 0.5, 40, 2 * half, 1.6 * half};
+  return h;
+}
+
+TEST(LocalisationTest, IntrinsicsOfTheSimulatorCamera) {
+  EXPECT_NEAR(kCamera.fx, 160 / std::tan(M_PI / 6), 1e-9);
+  EXPECT_NEAR(kCamera.cx, 159.5, 1e-12);
+  EXPECT_NEAR(ColumnBearing(kCamera, kCamera.cx), 0, 1e-12);
+  // The left edge of the image (column -0.5) is half the field of view to the left.
+  EXPECT_NEAR(ColumnBearing(kCamera, -0.5), M_PI / 6, 1e-9);
+  EXPECT_NEAR(ColumnBearing(kCamera, 319.5), -M_PI / 6, 1e-9);
+}
+
+TEST(LocalisationTest, DepthFromWidthAndFromTheFloorRow) {
+  EXPECT_NEAR(DepthFromWidth(kCamera, kCamera.fx * 0.5 / 2.0, 0.5), 2.0, 1e-12);
+  // The floor 2 m ahead is seen 0.8 m below the axis: fy * 0.8 / 2 rows below the centre.
+  auto d = DepthFromFloorRow(kCamera, kCamera.cy + kCamera.fy * 0.4);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_NEAR(*d, 2.0, 1e-12);
+  EXPECT_FALSE(DepthFromFloorRow(kCamera, kCamera.cy).has_value());  // horizon
+  EXPECT_FALSE(DepthFromFloorRow(kCamera, 10).has_value());          // above it
+}
+
+TEST(LocalisationTest, AnUprightVictimIsPlacedWhereItWasDrawn) {
+  for (auto [x, y] : {std::pair{2.0, 0.0}, {3.0, 1.0}, {4.2, -1.5}, {1.5, 0.3}}) {
+    auto fix = Localise(kCamera, UprightAt(x, y), {}, nullptr, {});
+    ASSERT_TRUE(fix.ok()) << fix.status().message();
+    EXPECT_NEAR(fix.value().map.x, x, 1e-6);
+    EXPECT_NEAR(fix.value().map.y, y, 1e-6);
+    EXPECT_NEAR(fix.value().bearing_rad, std::atan2(y, x - 0.2), 1e-6);
+    EXPECT_FALSE(fix.value().laser_limited);
+  }
+}
+
+TEST(LocalisationTest, TheRobotPoseTakesTheFixIntoTheMapFrame) {
+  const Pose2D pose{10, 5, M_PI / 2};  // facing +y
+  auto fix = Localise(kCamera, UprightAt(3, 1), pose, nullptr, {});
+  ASSERT_TRUE(fix.ok());
+  EXPECT_NEAR(fix.value().robot.x, 3, 1e-6);
+  EXPECT_NEAR(fix.value().map.x, 10 - 1, 1e-6);  // robot-left is map -x
+  EXPECT_NEAR(fix.value().map.y, 5 + 3, 1e-6);
+  EXPECT_NEAR(fix.value().range_m, std::hypot(3, 1), 1e-6);
+}
+
+TEST(LocalisationTest, ALyingVictimUsesItsHeightAndFloorContact) {
+  // Lying 3 m ahead of the lens: 0.4 m high, its bottom on the floor.
+  const double z = 3.0;
+  VictimHypothesis h;
+  h.pose = BodyPose::kLying;
+  const double bottom = kCamera.cy + kCamera.fy * 0.8 / z,
+               top = kCamera.cy - kCamera.fy * (0.4 - 0.8) / z;
+  const double half = kCamera.fx * 1.7 / 2 / z;
+  h.anchor_box = {kCamera.cx - half + 0.5, top + 0.5, 2 * half, bottom - top};
+  auto fix = Localise(kCamera, h, {}, nullptr, {});
+  ASSERT_TRUE(fix.ok());
+  EXPECT_NEAR(fix.value().depth_m, z, 0.02);
+  EXPECT_NEAR(fix.value().robot.y, 0, 1e-6);
+}
+
+TEST(LocalisationTest, TheLaserPullsBackAnEstimateFarBehindAWall) {
+  ScanView scan;
+  scan.angle_min_rad = -M_PI / 2;
+  scan.angle_increment_rad = M_PI / 180;
+  scan.range_min_m = 0.1;
+  scan.range_max_m = 20;
+  scan.ranges_m.assign(181, 2.0f);  // a wall 2 m away everywhere
+  // A (wrong) estimate at 4.2 m: more than the 1 m margin behind the wall.
+  auto fix = Localise(kCamera, UprightAt(4.2, 0), {}, &scan, {});
+  ASSERT_TRUE(fix.ok());
+  EXPECT_TRUE(fix.value().laser_limited);
+  EXPECT_NEAR(fix.value().range_m, 2.0, 1e-6);
+  // Within the margin (a low obstacle the laser hits in front of the victim): kept.
+  auto near = Localise(kCamera, UprightAt(2.6, 0), {}, &scan, {});
+  ASSERT_TRUE(near.ok());
+  EXPECT_FALSE(near.value().laser_limited);
+  EXPECT_NEAR(near.value().range_m, 2.6, 1e-6);
+}
+
+TEST(LocalisationTest, LaserRangeSkipsInvalidBeamsAndBearingsOutsideTheScan) {
+  ScanView scan;
+  scan.angle_min_rad = -0.1;
+  scan.angle_increment_rad = 0.1;
+  scan.range_min_m = 0.1;
+  scan.range_max_m = 10;
+  scan.ranges_m = {5, NAN, 3};
+  EXPECT_NEAR(*LaserRangeAlong(scan, 0.0), 3, 1e-6);
+  EXPECT_FALSE(LaserRangeAlong(scan, 1.0).has_value());
+  scan.ranges_m = {NAN, NAN, 0.0f};
+  EXPECT_FALSE(LaserRangeAlong(scan, 0.0).has_value());
+  EXPECT_FALSE(LaserRangeAlong(ScanView{}, 0.0).has_value());
+}
+
+TEST(LocalisationTest, DegenerateInputsAreErrors) {
+  VictimHypothesis h;
+  h.anchor_box = {10, 10, 0, 0};
+  EXPECT_FALSE(Localise(kCamera, h, {}, nullptr, {}).ok());
+  EXPECT_FALSE(Localise(CameraModel{}, UprightAt(2, 0), {}, nullptr, {}).ok());
+  EXPECT_FALSE(Localise(kCamera, UprightAt(2, 0), {NAN, 0, 0}, nullptr, {}).ok());
+  LocalisationOptions near;
+  near.max_range_m = 1.0;
+  EXPECT_FALSE(Localise(kCamera, UprightAt(3, 0), {}, nullptr, near).ok());
+}
+
+}  // namespace
+}  // namespace saviour::victims

@@ -1,0 +1,97 @@
+// The trained detector on the simulator's own renderings: a victim in front of the camera is
+// found and placed where it is; an empty room has none; the scene truth is consistent.
+#include "scenes.h"
+
+#include <gtest/gtest.h>
+
+#include "saviour/victim_detection/localisation.h"
+#include "saviour/victim_detection/victim_detector.h"
+#include "textures.h"
+
+namespace saviour::victims {
+namespace {
+
+const std::string kSource = SAVIOUR_SOURCE_DIR;
+
+class ScenesTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    auto textures = simulator::LoadVictimTextures(kSource + "/launch_configs/textures");
+    ASSERT_TRUE(textures.ok()) << textures.status().message();
+    renderer_ = std::make_unique<SceneRenderer>(std::move(textures).value());
+    const std::string haar = SAVIOUR_HAARCASCADES_DIR;
+    auto detector =
+        VictimDetector::Create(DetectorOptions{}, kSource + "/components/victim_detection/models",
+                               haar, haar + "/../lbpcascades");
+    ASSERT_TRUE(detector.ok()) << detector.status().message();
+    detector_ = std::move(detector).value();
+  }
+
+  SceneSpec Spec(simulator::Posture posture, double distance_m, double bearing_rad) {
+    SceneSpec spec;
+    spec.posture = posture;
+    spec.distance_m = distance_m;
+    spec.bearing_rad = bearing_rad;
+    spec.yaw_offset_rad = posture == simulator::Posture::kLying ? M_PI / 2 : 0.2;
+    spec.seed = 11;
+    return spec;
+  }
+
+  std::unique_ptr<SceneRenderer> renderer_;
+  std::unique_ptr<VictimDetector> detector_;
+};
+
+TEST_F(ScenesTest, TruthBoxAndSkinLabelsLieOnTheVictim) {
+  const Scene scene = renderer_->Render(Spec(simulator::Posture::kSitting, 2.0, 0.1));
+  ASSERT_TRUE(scene.in_view);
+  EXPECT_GT(scene.visible_fraction, 0.99);
+  const cv::Rect box(scene.anchor);
+  const int skin = cv::countNonZero(scene.skin_labels == 255);
+  EXPECT_GT(skin, 100);
+  EXPECT_EQ(cv::countNonZero(scene.skin_labels(box) == 255), skin);  // all skin in the box
+  EXPECT_LT(box.x + box.width / 2, 160);                             // the victim is left of centre
+}
+
+TEST_F(ScenesTest, RenderedVictimsAreFoundAndPlacedWithinHalfAMetre) {
+  const CameraModel camera = CameraModel::FromHorizontalFov(320, 240, M_PI / 3, 0.8, 0.2);
+  for (auto [posture, distance, bearing] : {std::tuple{simulator::Posture::kSitting, 2.0, 0.1},
+                                            {simulator::Posture::kStanding, 3.0, -0.2},
+                                            {simulator::Posture::kLying, 2.5, 0.0},
+                                            {simulator::Posture::kSitting, 3.8, 0.3}}) {
+    const Scene scene = renderer_->Render(Spec(posture, distance, bearing));
+    auto result = detector_->Detect(scene.rgb);
+    ASSERT_TRUE(result.ok());
+    ASSERT_EQ(result.value().victims.size(), 1u)
+        << PostureName(posture) << " at " << distance << " m";
+    auto fix = Localise(camera, result.value().victims[0], {}, nullptr, {});
+    ASSERT_TRUE(fix.ok());
+    const auto truth = scene.world.victims[0].position;
+    EXPECT_LT(std::hypot(fix.value().map.x - truth.x(), fix.value().map.y - truth.y()), 0.5)
+        << PostureName(posture) << " at " << distance << " m";
+  }
+}
+
+TEST_F(ScenesTest, EmptyRoomsHaveNoVictim) {
+  for (const SceneSpec& spec : MakeSceneSpecs(0, 10, 1, 4, 99)) {
+    const Scene scene = renderer_->Render(spec);
+    EXPECT_FALSE(spec.victim);
+    EXPECT_EQ(cv::countNonZero(scene.skin_labels), 0);
+    auto result = detector_->Detect(scene.rgb);
+    ASSERT_TRUE(result.ok());
+    EXPECT_TRUE(result.value().victims.empty()) << "scene " << spec.index;
+  }
+}
+
+TEST_F(ScenesTest, SpecsAreReproducibleForASeed) {
+  const auto a = MakeSceneSpecs(5, 2, 1, 4, 3), b = MakeSceneSpecs(5, 2, 1, 4, 3);
+  ASSERT_EQ(a.size(), 7u);
+  for (size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].distance_m, b[i].distance_m);
+    EXPECT_EQ(a[i].seed, b[i].seed);
+  }
+  const Scene x = renderer_->Render(a[0]), y = renderer_->Render(b[0]);
+  EXPECT_EQ(cv::countNonZero(x.rgb.reshape(1) != y.rgb.reshape(1)), 0);
+}
+
+}  // namespace
+}  // namespace saviour::victims

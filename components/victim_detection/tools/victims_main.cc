@@ -1,0 +1,233 @@
+// saviour-victims: victim detection from camera images (paper section 4).
+//
+//   saviour-victims dataset --out DIR [--count N --empty M --seed S]   rendered scenes + truth
+//   saviour-victims train --out components/victim_detection/models [--count N --seed S]
+//   saviour-victims eval --models DIR [--count N --seed S --max-distance M]
+//   saviour-victims detect --models DIR IMAGE...                        one image at a time
+//   saviour-victims node --robot robot1 --domain D [--use-sim-time] [node arguments]
+//
+// Training and evaluation scenes are rendered with the simulator's camera and the victim
+// textures in launch_configs/textures; see components/victim_detection/README.md.
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "saviour/victim_detection/victim_detector.h"
+#include "scenes.h"
+#include "textures.h"
+#include "training.h"
+#include "victim_node.h"
+
+#ifndef SAVIOUR_SOURCE_DIR
+#define SAVIOUR_SOURCE_DIR "."
+#endif
+#ifndef SAVIOUR_HAARCASCADES_DIR
+#define SAVIOUR_HAARCASCADES_DIR "/usr/share/opencv4/haarcascades"
+#endif
+
+namespace {
+
+using namespace saviour::victims;
+
+std::vector<Scene> RenderScenes(const SceneRenderer& renderer, int count, int empty, double min_m,
+                                double max_m, uint64_t seed) {
+  std::vector<Scene> scenes;
+  for (const auto& spec : MakeSceneSpecs(count, empty, min_m, max_m, seed)) {
+    scenes.push_back(renderer.Render(spec));
+  }
+  return scenes;
+}
+
+std::string LbpDir(const std::string& haar_dir) {
+  return (std::filesystem::path(haar_dir).parent_path() / "lbpcascades").string();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"saviour-victims: victim detection from camera images (skin colour, body parts)"};
+  app.require_subcommand(1);
+  std::string textures_dir = std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/textures";
+  std::string haar_dir = SAVIOUR_HAARCASCADES_DIR;
+  std::string models_dir = std::string(SAVIOUR_SOURCE_DIR) + "/components/victim_detection/models";
+  int count = 600, empty = 200;
+  uint64_t seed = 1;
+  double min_m = 1.0, max_m = 4.0;
+  std::string out_dir;
+
+  auto add_scene_options = [&](CLI::App* c, int default_count, int default_empty,
+                               uint64_t default_seed) {
+    count = default_count;
+    empty = default_empty;
+    seed = default_seed;
+    c->add_option("--count", count, "Scenes with a victim")->capture_default_str();
+    c->add_option("--empty", empty, "Scenes without a victim")->capture_default_str();
+    c->add_option("--seed", seed, "Random seed of the scenes")->capture_default_str();
+    c->add_option("--min-distance", min_m, "Nearest victim distance, m")->capture_default_str();
+    c->add_option("--max-distance", max_m, "Farthest victim distance, m")->capture_default_str();
+    c->add_option("--textures", textures_dir, "Folder of victim_*.png")->capture_default_str();
+  };
+  CLI::App* dataset = app.add_subcommand("dataset", "Write rendered scenes and their truth");
+  dataset->add_option("--out", out_dir, "Folder to write")->required();
+  CLI::App* train = app.add_subcommand("train", "Learn the skin model and HOG detectors");
+  train->add_option("--out", out_dir, "Folder for the models")->required();
+  CLI::App* eval = app.add_subcommand("eval", "Precision, recall, localisation error, cost");
+  eval->add_option("--models", models_dir, "Folder of the models")->capture_default_str();
+  int threads = 1;
+  eval->add_option("--threads", threads, "OpenCV threads (1: one core)")->capture_default_str();
+  std::vector<double> sweep;
+  eval->add_option("--sweep", sweep, "Trained-detector margin thresholds to score (one row each)");
+  double threshold = 1.0, hog_scale = 1.1;
+  int hog_stride = 4;
+  bool no_faces = false, no_baseline = false;
+  eval->add_flag("--no-baseline", no_baseline, "Leave out the stock-cascade baseline");
+  eval->add_option("--hog-scale", hog_scale, "HOG pyramid step")->capture_default_str();
+  eval->add_option("--hog-stride", hog_stride, "HOG window step, px")->capture_default_str();
+  eval->add_flag("--no-face-cascade", no_faces, "Our detector without the stock face cascade");
+  eval->add_option("--threshold", threshold, "Trained-detector margin threshold")
+      ->capture_default_str();
+  for (CLI::App* c : {dataset, train, eval}) {
+    const bool is_train = c == train;
+    add_scene_options(c, is_train ? 900 : 300, is_train ? 300 : 100, is_train ? 1 : 2);
+    c->add_option("--haar-dir", haar_dir, "opencv-data Haar cascades")->capture_default_str();
+  }
+  std::vector<std::string> images;
+  CLI::App* detect = app.add_subcommand("detect", "Detect victims in image files");
+  detect->add_option("images", images, "Image files")->required();
+  detect->add_option("--models", models_dir, "Folder of the models")->capture_default_str();
+  bool no_gating = false;
+  detect->add_flag("--no-skin-gating", no_gating, "Search the whole image, not only near skin");
+  CLI::App* node = app.add_subcommand("node", "Run the detector on a robot's camera over DDS");
+  add_node_options(node);
+  node->allow_extras();
+
+  CLI11_PARSE(app, argc, argv);
+  if (*node) return RunVictimNode(argv[0], node->remaining());
+
+  if (*dataset || *train || *eval) {
+    if (count < 0 || empty < 0 || !(min_m > 0 && max_m >= min_m)) {
+      std::cerr << "error: need --count, --empty >= 0 and 0 < --min-distance <= --max-distance\n";
+      return 2;
+    }
+    auto textures = saviour::simulator::LoadVictimTextures(textures_dir);
+    if (!textures.ok()) {
+      std::cerr << "error: " << textures.status().message() << "\n";
+      return 1;
+    }
+    SceneRenderer renderer(std::move(textures).value());
+    std::vector<Scene> scenes = RenderScenes(renderer, count, empty, min_m, max_m, seed);
+    if (*dataset) {
+      std::filesystem::create_directories(out_dir);
+      std::ofstream csv(out_dir + "/scenes.csv");
+      csv << "index,image,skin_labels,victim,posture,distance_m,bearing_rad,yaw_offset_rad,"
+             "occluded,ambient,light_range_m,victim_x,victim_y,box_x,box_y,box_w,box_h,"
+             "visible_fraction,in_view\n";
+      for (const Scene& s : scenes) {
+        char name[32];
+        std::snprintf(name, sizeof(name), "%05d", s.spec.index);
+        cv::Mat bgr;
+        cv::cvtColor(s.rgb, bgr, cv::COLOR_RGB2BGR);
+        cv::imwrite(out_dir + "/" + name + ".png", bgr);
+        cv::imwrite(out_dir + "/" + name + "_skin.png", s.skin_labels);
+        const double vx = s.spec.victim ? s.world.victims[0].position.x() : 0;
+        const double vy = s.spec.victim ? s.world.victims[0].position.y() : 0;
+        csv << s.spec.index << "," << name << ".png," << name << "_skin.png," << s.spec.victim
+            << "," << PostureName(s.spec.posture) << "," << s.spec.distance_m << ","
+            << s.spec.bearing_rad << "," << s.spec.yaw_offset_rad << "," << s.spec.occluded << ","
+            << s.spec.ambient << "," << s.spec.light_range_m << "," << vx << "," << vy << ","
+            << s.anchor.x << "," << s.anchor.y << "," << s.anchor.width << "," << s.anchor.height
+            << "," << s.visible_fraction << "," << s.in_view << "\n";
+      }
+      std::printf("wrote %zu scenes to %s (scenes.csv, NNNNN.png, NNNNN_skin.png)\n", scenes.size(),
+                  out_dir.c_str());
+      return 0;
+    }
+    if (*train) {
+      cv::setNumThreads(1);
+      TrainOptions options;
+      options.seed = seed;
+      if (saviour::Status s = TrainModels(scenes, options, out_dir); !s.ok()) {
+        std::cerr << "error: " << s.message() << "\n";
+        return 1;
+      }
+      std::printf("models written to %s\n", out_dir.c_str());
+      return 0;
+    }
+    cv::setNumThreads(threads);
+    struct Config {
+      const char* name;
+      bool gating, trained, faces, bodies;
+    };
+    const Config configs[] = {
+        {"stock cascades only (face, profile, upper/full/lower body), whole image", false, false,
+         true, true},
+        {"ours: skin + trained HOG + face cascade, skin gating on", true, true, true, false},
+        {"ours: skin + trained HOG + face cascade, skin gating off", false, true, true, false},
+    };
+    std::vector<EvalRow> rows;
+    for (const Config& c : configs) {
+      if (no_baseline && !c.trained) continue;
+      DetectorOptions options;
+      options.skin_gating = c.gating;
+      options.trained = c.trained;
+      options.stock_faces = c.faces && (!c.trained || !no_faces);
+      options.hog_scale = hog_scale;
+      options.hog_stride_px = hog_stride;
+      options.stock_bodies = c.bodies;
+      options.upright_threshold = options.lying_threshold =
+          sweep.empty() ? threshold : *std::min_element(sweep.begin(), sweep.end());
+      auto detector = VictimDetector::Create(options, models_dir, haar_dir, LbpDir(haar_dir));
+      if (!detector.ok()) {
+        std::cerr << "error: " << detector.status().message() << "\n";
+        return 1;
+      }
+      const auto result =
+          Evaluate(c.name, detector.value().get(), scenes, renderer.camera(), renderer.laser(), 1.0,
+                   sweep.empty() ? std::vector<double>{options.upright_threshold} : sweep);
+      rows.insert(rows.end(), result.begin(), result.end());
+    }
+    std::printf("%d scenes with a victim at %.1f-%.1f m, %d empty, seed %llu\n", count, min_m,
+                max_m, empty, static_cast<unsigned long long>(seed));
+    PrintEvalTable(rows);
+    return 0;
+  }
+
+  // detect
+  DetectorOptions options;
+  options.skin_gating = !no_gating;
+  auto detector = VictimDetector::Create(options, models_dir, haar_dir, LbpDir(haar_dir));
+  if (!detector.ok()) {
+    std::cerr << "error: " << detector.status().message() << "\n";
+    return 1;
+  }
+  int failures = 0;
+  for (const auto& path : images) {
+    cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+    if (bgr.empty()) {
+      std::cerr << path << ": error: cannot read the image\n";
+      ++failures;
+      continue;
+    }
+    cv::Mat rgb;
+    cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+    auto result = detector.value()->Detect(rgb);
+    if (!result.ok()) {
+      std::cerr << path << ": error: " << result.status().message() << "\n";
+      ++failures;
+      continue;
+    }
+    std::printf("%s: %zu victim(s)\n", path.c_str(), result.value().victims.size());
+    for (const auto& h : result.value().victims) {
+      std::printf("  box %.0f %.0f %.0f %.0f  %s\n", h.anchor_box.x, h.anchor_box.y,
+                  h.anchor_box.width, h.anchor_box.height, h.Summary().c_str());
+    }
+  }
+  return failures ? 1 : 0;
+}
