@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -66,9 +67,12 @@ TEST(VictimProcessTest, ARobotPassingAVictimReportsItOnceWithinHalfAMetre) {
     EXPECT_EQ(r["robot_id"], "robot1");
     EXPECT_EQ(r["header"]["frame_id"], "map");
     const double x = r["position"]["x"].get<double>(), y = r["position"]["y"].get<double>();
-    EXPECT_LT(std::hypot(x - 7.0, y - 0.8), 0.5) << r["detector"];
+    std::cout << "report " << r["victim_id"] << " at (" << x << ", " << y << "): " << r["detector"]
+              << "\n";
+    EXPECT_LT(std::hypot(x - 7.0, y - 0.8), 0.5) << "(" << x << ", " << y << ") " << r["detector"];
   }
   EXPECT_EQ(ids, std::set<std::string>{"robot1/1"}) << detector.err();
+  if (::testing::Test::HasFailure()) std::cerr << detector.err();
   EXPECT_LE(reports.size(), 3u) << "a fused victim is reported when probable and definite";
   EXPECT_GT(reports.back()["confidence"].get<double>(), 0.9);
   EXPECT_GT(reports.back()["snapshot"]["data"].size(), 1000u);

@@ -27,7 +27,13 @@ struct VictimNodeOptions {
   std::vector<std::string> peers;  // other robots whose reports we fuse with
   DetectorOptions detector;
   TrackerOptions tracker;
-  LocalisationOptions localisation;
+  // Farther detections are dropped: their boxes are near the trained window's smallest size,
+  // so their range is too coarse; a moving robot sees the victim nearer soon.
+  LocalisationOptions localisation = [] {
+    LocalisationOptions o;
+    o.max_range_m = 3.2;
+    return o;
+  }();
   double horizontal_fov_rad = 1.0471975511965976;  // the simulator camera's
   double camera_height_m = 0.8;
   double camera_forward_m = 0.2;

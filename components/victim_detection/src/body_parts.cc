@@ -78,9 +78,10 @@ cv::Rect2d AnchorFromPart(const PartCandidate& part, BodyPose* pose) {
   switch (part.kind) {
     case PartKind::kFrontalFace:
     case PartKind::kProfileFace: {
-      // The face is about 0.4 of the head-and-shoulders width; its centre a little right of
-      // the figure's middle in our victims' photo, at 0.36 of the box height from its top.
-      const double w = b.width / 0.4, h = w * kAnchorAspect;
+      // A face box is about 0.3 of the head-and-shoulders width (measured on rendered
+      // victims); its centre a little right of the figure's middle in our victims' photo, at
+      // 0.36 of the box height from its top.
+      const double w = b.width / 0.3, h = w * kAnchorAspect;
       const double cx = b.x + b.width / 2 - 0.07 * w, cy = b.y + b.height / 2;
       return {cx - w / 2, cy - 0.36 * h, w, h};
     }

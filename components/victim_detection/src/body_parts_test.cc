@@ -17,8 +17,8 @@ SkinRegion Skin(cv::Rect box) {
 TEST(BodyPartsTest, AFaceInsideTrainedHeadAndShouldersMakesOneStrongerHypothesis) {
   CombinerOptions options;
   const PartCandidate upright{PartKind::kUprightTrained, {100, 50, 60, 48}, 0.5};
-  // A face about 0.4 of the box width, in its upper half, a little right of centre.
-  const PartCandidate face{PartKind::kFrontalFace, {124, 56, 24, 24}, 5};
+  // A face about 0.3 of the box width, in its upper half, a little right of centre.
+  const PartCandidate face{PartKind::kFrontalFace, {126, 58, 18, 18}, 5};
   const auto alone = CombineParts({upright}, {}, options);
   ASSERT_EQ(alone.size(), 1u);
   const auto both = CombineParts({upright, face}, {Skin({128, 60, 14, 16})}, options);
@@ -78,7 +78,7 @@ TEST(BodyPartsTest, FaceImpliesAHeadAndShouldersBoxAroundIt) {
   BodyPose pose;
   const cv::Rect2d a = AnchorFromPart({PartKind::kFrontalFace, {100, 40, 20, 20}, 3}, &pose);
   EXPECT_EQ(pose, BodyPose::kUpright);
-  EXPECT_NEAR(a.width, 50, 1e-9);
+  EXPECT_NEAR(a.width, 20 / 0.3, 1e-9);
   EXPECT_TRUE(a.contains({110, 50}));  // the face centre is inside, in the upper half
   EXPECT_LT(50 - a.y, a.height / 2);
 }

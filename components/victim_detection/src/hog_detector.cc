@@ -1,6 +1,7 @@
 #include "saviour/victim_detection/hog_detector.h"
 
 #include <algorithm>
+#include <cmath>
 #include <opencv2/imgproc.hpp>
 #include <opencv2/ml.hpp>
 
@@ -157,11 +158,34 @@ std::vector<HogDetection> HogDetector::Detect(const cv::Mat& gray, double thresh
   hog_.detectMultiScale(gray(roi), boxes, weights, threshold,
                         cv::Size(std::max(4, stride_px), std::max(4, stride_px)), cv::Size(0, 0),
                         scale, 0.0, false);
-  for (size_t i = 0; i < boxes.size(); ++i) {
-    cv::Rect b = boxes[i] + roi.tl();
-    out.push_back({b & cv::Rect(0, 0, gray.cols, gray.rows), weights[i]});
+  std::vector<HogDetection> raw;
+  for (size_t i = 0; i < boxes.size(); ++i) raw.push_back({boxes[i] + roi.tl(), weights[i]});
+  // Box voting: each kept detection becomes the score-weighted mean of the raw windows that
+  // overlap it, which undoes most of the pyramid's and the stride's quantisation of its size
+  // and place (the size is what the victim's range comes from).
+  for (HogDetection kept : SuppressOverlaps(raw, 0.4)) {
+    double sum = 0, x = 0, y = 0, w = 0, h = 0;
+    for (const auto& d : raw) {
+      const double inter = (d.box & kept.box).area();
+      const double iou = inter / (d.box.area() + kept.box.area() - inter);
+      if (iou < 0.5) continue;
+      const double weight = d.score - threshold + 0.1;
+      sum += weight;
+      x += weight * d.box.x;
+      y += weight * d.box.y;
+      w += weight * d.box.width;
+      h += weight * d.box.height;
+    }
+    if (sum > 0) {
+      const double cw = w / sum * size_correction_, ch = h / sum * size_correction_;
+      const double cx = x / sum + w / sum / 2, cy = y / sum + h / sum / 2;
+      kept.box = cv::Rect(static_cast<int>(std::lround(cx - cw / 2)),
+                          static_cast<int>(std::lround(cy - ch / 2)),
+                          static_cast<int>(std::lround(cw)), static_cast<int>(std::lround(ch)));
+    }
+    out.push_back(kept);
   }
-  return SuppressOverlaps(std::move(out), 0.4);
+  return out;
 }
 
 Status HogDetector::Save(const std::string& path) const {
@@ -188,6 +212,12 @@ Result<HogDetector> HogDetector::Load(const std::string& path) {
     HogDetector detector;
     fs["window"] >> detector.window_;
     detector.svm_c_ = static_cast<double>(fs["svm_c"]);
+    if (!fs["size_correction"].empty()) {
+      detector.size_correction_ = static_cast<double>(fs["size_correction"]);
+    }
+    if (!(detector.size_correction_ > 0.5 && detector.size_correction_ < 2.0)) {
+      return Status::Error("hog: " + path + ": size_correction outside (0.5, 2)");
+    }
     if (!ValidWindow(detector.window_)) {
       return Status::Error("hog: " + path + ": invalid window size");
     }

@@ -63,12 +63,22 @@ Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& h,
   if (!(box.width >= 2 && box.height >= 2) || !std::isfinite(box.x) || !std::isfinite(box.y)) {
     return Status::Error("localise: degenerate box");
   }
+  // A box cut by the left or right image border has lost the width the range comes from.
+  if (box.x < 1 || box.x + box.width > camera.width - 1) {
+    return Status::Error("localise: box cut by the image border");
+  }
   if (!std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.yaw)) {
     return Status::Error("localise: robot pose is not finite");
   }
   double depth;
   if (h.pose == BodyPose::kUpright) {
-    depth = DepthFromWidth(camera, box.width, options.upright_width_m);
+    // Take the head height that the box's top and the depth agree on, sitting or standing.
+    const double mean_width = 0.5 * (options.sitting_width_m + options.standing_width_m);
+    const double rough = DepthFromWidth(camera, box.width, mean_width);
+    const double head_m = camera.height_m + (camera.cy - (box.y + 0.5)) * rough / camera.fy;
+    const bool standing = head_m > 0.5 * (options.sitting_height_m + options.standing_height_m);
+    depth = DepthFromWidth(camera, box.width,
+                           standing ? options.standing_width_m : options.sitting_width_m);
   } else {
     // Lying on the floor: its height and where it touches the floor both tell the depth;
     // a box cut by the image border only has the latter.

@@ -9,14 +9,16 @@ namespace {
 
 const CameraModel kCamera = CameraModel::FromHorizontalFov(320, 240, M_PI / 3, 0.8, 0.2);
 
-// The head-and-shoulders box the simulator's camera draws for an upright victim 0.58 m wide
-// at (x, y) in the robot frame.
-VictimHypothesis UprightAt(double x, double y) {
+// The head-and-shoulders box the simulator's camera draws for a sitting (0.6 m wide, 1.15 m
+// high) or standing (0.55 m, 1.7 m) victim at (x, y) in the robot frame.
+VictimHypothesis UprightAt(double x, double y, bool standing = false) {
   const double z = x - kCamera.mount_forward_m;
-  const double u = kCamera.cx - kCamera.fx * y / z, half = kCamera.fx * 0.58 / 2 / z;
+  const double width = standing ? 0.55 : 0.6, height = standing ? 1.7 : 1.15;
+  const double u = kCamera.cx - kCamera.fx * y / z, half = kCamera.fx * width / 2 / z;
+  const double top = kCamera.cy - kCamera.fy * (height - kCamera.height_m) / z;
   VictimHypothesis h;
   h.pose = BodyPose::kUpright;
-  h.anchor_box = {u - half + 0.5, 40, 2 * half, 1.6 * half};
+  h.anchor_box = {u - half + 0.5, top - 0.5, 2 * half, 1.6 * half};
   return h;
 }
 
@@ -40,8 +42,12 @@ TEST(LocalisationTest, DepthFromWidthAndFromTheFloorRow) {
 }
 
 TEST(LocalisationTest, AnUprightVictimIsPlacedWhereItWasDrawn) {
-  for (auto [x, y] : {std::pair{2.0, 0.0}, {3.0, 1.0}, {4.2, -1.5}, {1.5, 0.3}}) {
-    auto fix = Localise(kCamera, UprightAt(x, y), {}, nullptr, {});
+  for (auto [x, y, standing] : {std::tuple{2.0, 0.0, false},
+                                {3.0, 1.0, true},
+                                {4.2, -1.5, false},
+                                {1.5, 0.2, false},
+                                {3.5, 0.4, true}}) {
+    auto fix = Localise(kCamera, UprightAt(x, y, standing), {}, nullptr, {});
     ASSERT_TRUE(fix.ok()) << fix.status().message();
     EXPECT_NEAR(fix.value().map.x, x, 1e-6);
     EXPECT_NEAR(fix.value().map.y, y, 1e-6);
@@ -114,6 +120,9 @@ TEST(LocalisationTest, DegenerateInputsAreErrors) {
   EXPECT_FALSE(Localise(kCamera, h, {}, nullptr, {}).ok());
   EXPECT_FALSE(Localise(CameraModel{}, UprightAt(2, 0), {}, nullptr, {}).ok());
   EXPECT_FALSE(Localise(kCamera, UprightAt(2, 0), {NAN, 0, 0}, nullptr, {}).ok());
+  VictimHypothesis cut = UprightAt(1.5, 0.5);  // partly left of the image
+  EXPECT_LT(cut.anchor_box.x, 0);
+  EXPECT_FALSE(Localise(kCamera, cut, {}, nullptr, {}).ok());
   LocalisationOptions near;
   near.max_range_m = 1.0;
   EXPECT_FALSE(Localise(kCamera, UprightAt(3, 0), {}, nullptr, near).ok());

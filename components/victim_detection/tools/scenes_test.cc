@@ -52,8 +52,11 @@ TEST_F(ScenesTest, TruthBoxAndSkinLabelsLieOnTheVictim) {
   EXPECT_LT(box.x + box.width / 2, 160);                             // the victim is left of centre
 }
 
-TEST_F(ScenesTest, RenderedVictimsAreFoundAndPlacedWithinHalfAMetre) {
+// One frame at a time (no fusion): each within 0.6 m, on average within 0.4 m (the evaluation's
+// per-frame figures over 300 scenes are mean 0.18 m, 90th percentile 0.41 m).
+TEST_F(ScenesTest, RenderedVictimsAreFoundAndPlacedNearWhereTheyAre) {
   const CameraModel camera = CameraModel::FromHorizontalFov(320, 240, M_PI / 3, 0.8, 0.2);
+  double sum = 0;
   for (auto [posture, distance, bearing] : {std::tuple{simulator::Posture::kSitting, 2.0, 0.1},
                                             {simulator::Posture::kStanding, 3.0, -0.2},
                                             {simulator::Posture::kLying, 2.5, 0.0},
@@ -66,9 +69,11 @@ TEST_F(ScenesTest, RenderedVictimsAreFoundAndPlacedWithinHalfAMetre) {
     auto fix = Localise(camera, result.value().victims[0], {}, nullptr, {});
     ASSERT_TRUE(fix.ok());
     const auto truth = scene.world.victims[0].position;
-    EXPECT_LT(std::hypot(fix.value().map.x - truth.x(), fix.value().map.y - truth.y()), 0.5)
-        << PostureName(posture) << " at " << distance << " m";
+    const double error = std::hypot(fix.value().map.x - truth.x(), fix.value().map.y - truth.y());
+    EXPECT_LT(error, 0.6) << PostureName(posture) << " at " << distance << " m";
+    sum += error;
   }
+  EXPECT_LT(sum / 4, 0.4);
 }
 
 TEST_F(ScenesTest, EmptyRoomsHaveNoVictim) {

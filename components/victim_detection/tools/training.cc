@@ -145,6 +145,24 @@ Status TrainOne(const char* name, const std::vector<Scene>& scenes,
       return st;
     }
   }
+  // Calibrate the box size: median of true over detected width where the detector hits.
+  std::vector<double> ratios;
+  for (size_t i = 0; i < scenes.size(); ++i) {
+    const Scene& s = scenes[i];
+    if (!s.spec.victim || Upright(s) != upright || !s.in_view || s.visible_fraction < 0.7) continue;
+    for (const auto& d : detector.value().Detect(grays[i], 1.0)) {
+      if (Overlap(cv::Rect2d(d.box), s.anchor) > 0.5) {
+        ratios.push_back(s.anchor.width / d.box.width);
+        break;
+      }
+    }
+  }
+  if (!ratios.empty()) {
+    std::nth_element(ratios.begin(), ratios.begin() + ratios.size() / 2, ratios.end());
+    detector.value().SetSizeCorrection(ratios[ratios.size() / 2]);
+  }
+  std::printf("%s: box size correction %.3f from %zu detections\n", name,
+              detector.value().size_correction(), ratios.size());
   return detector.value().Save(path);
 }
 
@@ -238,6 +256,8 @@ std::vector<EvalRow> Evaluate(const std::string& name, VictimDetector* detector,
             ++detections;
             ++row.true_positives;
             row.errors_m.push_back(error);
+            const auto& truth = s.world.victims[0].position;
+            row.range_errors_m[posture].push_back(fix.value().range_m - truth.norm());
           }
           continue;
         }
@@ -285,6 +305,13 @@ void PrintEvalTable(const std::vector<EvalRow>& rows) {
       std::printf(
           "    ms per frame: skin %.1f, upright %.1f, lying %.1f, faces %.1f, bodies %.1f\n",
           r.skin_ms / n, r.upright_ms / n, r.lying_ms / n, r.faces_ms / n, r.bodies_ms / n);
+      for (int p = 0; p < 3; ++p) {
+        const auto& e = r.range_errors_m[p];
+        std::printf("    %s: range error mean %+.3f m, median %+.3f m (%zu)\n",
+                    PostureName(static_cast<simulator::Posture>(p)),
+                    e.empty() ? 0.0 : std::accumulate(e.begin(), e.end(), 0.0) / e.size(),
+                    Percentile(e, 0.5), e.size());
+      }
       std::printf("    false positives by strongest part:");
       for (int k = 0; k < 7; ++k) {
         if (r.false_by_anchor[k]) {

@@ -30,7 +30,8 @@ struct EvalRow {
   int detections = 0, true_positives = 0;
   int found_by_posture[3] = {0, 0, 0}, detectable_by_posture[3] = {0, 0, 0};
   int empty_scenes = 0, empty_with_detection = 0;
-  std::vector<double> errors_m;  // of true positives
+  std::vector<double> errors_m;           // of true positives
+  std::vector<double> range_errors_m[3];  // signed: estimated minus true range, by posture
   std::vector<double> frame_ms;
   double skin_ms = 0, upright_ms = 0, lying_ms = 0, faces_ms = 0, bodies_ms = 0;  // sums
   int false_by_anchor[7] = {0, 0, 0, 0, 0, 0, 0};  // false positives by their strongest part

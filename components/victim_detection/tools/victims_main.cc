@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "saviour/victim_detection/localisation.h"
 #include "saviour/victim_detection/victim_detector.h"
 #include "scenes.h"
 #include "textures.h"
@@ -224,9 +226,15 @@ int main(int argc, char** argv) {
       continue;
     }
     std::printf("%s: %zu victim(s)\n", path.c_str(), result.value().victims.size());
+    // Where a victim would be for the simulator's camera on a robot at the origin.
+    const CameraModel camera =
+        CameraModel::FromHorizontalFov(rgb.cols, rgb.rows, M_PI / 3, 0.8, 0.2);
     for (const auto& h : result.value().victims) {
-      std::printf("  box %.0f %.0f %.0f %.0f  %s\n", h.anchor_box.x, h.anchor_box.y,
-                  h.anchor_box.width, h.anchor_box.height, h.Summary().c_str());
+      auto fix = Localise(camera, h, {}, nullptr, {});
+      std::printf("  box %.0f %.0f %.0f %.0f  robot frame (%.2f, %.2f)  %s\n", h.anchor_box.x,
+                  h.anchor_box.y, h.anchor_box.width, h.anchor_box.height,
+                  fix.ok() ? fix.value().robot.x : NAN, fix.ok() ? fix.value().robot.y : NAN,
+                  h.Summary().c_str());
     }
   }
   return failures ? 1 : 0;

@@ -38,6 +38,10 @@ class HogDetector {
   Status Retrain(const std::vector<cv::Mat>& positives, const std::vector<cv::Mat>& negatives);
 
   bool Trained() const { return !weights_.empty(); }
+  // Detected boxes are scaled about their centre by this factor: the median ratio of true to
+  // detected box size on the training scenes, measured after training (1 = none).
+  void SetSizeCorrection(double factor) { size_correction_ = factor; }
+  double size_correction() const { return size_correction_; }
   cv::Size window() const { return window_; }
 
   // Detections in the grey image (CV_8UC1), inside `roi` if it is not empty, with score above
@@ -58,6 +62,7 @@ class HogDetector {
 
   cv::Size window_{40, 32};
   double svm_c_ = 0.01;
+  double size_correction_ = 1.0;
   std::vector<float> weights_;  // HOG feature weights followed by the bias (setSVMDetector form)
   cv::HOGDescriptor hog_;
 };

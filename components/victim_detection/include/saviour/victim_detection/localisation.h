@@ -44,10 +44,13 @@ struct ScanView {
 };
 
 struct LocalisationOptions {
-  double upright_width_m = 0.58;  // head-and-shoulders width of an upright victim
-  double lying_length_m = 1.7;    // a lying victim's length ...
-  double lying_height_m = 0.4;    // ... and height on its side
-  double max_range_m = 8.0;       // farther estimates are rejected
+  // Head-and-shoulders width of an upright victim: sitting and standing figures differ, and
+  // the height of the head above the floor tells them apart.
+  double sitting_width_m = 0.60, sitting_height_m = 1.15;
+  double standing_width_m = 0.55, standing_height_m = 1.70;
+  double lying_length_m = 1.7;  // a lying victim's length ...
+  double lying_height_m = 0.4;  // ... and height on its side
+  double max_range_m = 8.0;     // farther estimates are rejected
   // An estimate more than this beyond the laser's range along its bearing is pulled back to
   // that range. Not less: the laser also hits low obstacles that hide only a victim's legs.
   double laser_margin_m = 1.0;
@@ -75,8 +78,8 @@ Point2 MapFromRobot(const Pose2D& map_from_robot, const Point2& robot);
 // valid return of the three nearest beams); nullopt outside the scan or with no valid return.
 std::optional<double> LaserRangeAlong(const ScanView& scan, double bearing_rad);
 
-// Localises one hypothesis. Fails (with the reason) on a degenerate box or a camera model
-// without intrinsics, or when the estimate is beyond max_range_m.
+// Localises one hypothesis. Fails (with the reason) on a degenerate box, a box cut by the left
+// or right image border, a camera model without intrinsics, or an estimate beyond max_range_m.
 Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& hypothesis,
                            const Pose2D& map_from_robot, const ScanView* scan,
                            const LocalisationOptions& options);

@@ -17,9 +17,9 @@ namespace saviour::victims {
 
 struct TrackerOptions {
   double gate_m = 1.0;               // a detection this close to a victim is that victim
-  int probable_hits = 2;             // frames with a detection before it is reported
+  int probable_hits = 3;             // frames with a detection before it is reported
   double probable_confidence = 0.6;  // ... and fused confidence
-  int definite_hits = 4;
+  int definite_hits = 5;
   double definite_confidence = 0.9;
   double frame_weight = 0.6;        // one frame's detection counts as this fraction of its
                                     // confidence (frames of one victim are not independent)
