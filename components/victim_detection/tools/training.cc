@@ -278,7 +278,7 @@ std::vector<EvalRow> Evaluate(const std::string& name, VictimDetector* detector,
 void PrintEvalTable(const std::vector<EvalRow>& rows) {
   std::printf(
       "| detector | precision | recall | sitting | standing | lying | empty scenes with a "
-      "detection | loc. error mean / p90 (m) | ms per frame mean / p90 |\n");
+      "detection | loc. error mean / p90 (m) | ms per frame median / p90 |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : rows) {
     auto ratio = [](int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; };
@@ -298,8 +298,9 @@ void PrintEvalTable(const std::vector<EvalRow>& rows) {
         ratio(r.found_by_posture[1], r.detectable_by_posture[1]),
         ratio(r.found_by_posture[2], r.detectable_by_posture[2]),
         ratio(r.found_by_posture[0], r.detectable_by_posture[0]), r.empty_with_detection,
-        r.empty_scenes, mean_error, Percentile(r.errors_m, 0.9), mean_ms,
+        r.empty_scenes, mean_error, Percentile(r.errors_m, 0.9), Percentile(r.frame_ms, 0.5),
         Percentile(r.frame_ms, 0.9));
+    (void)mean_ms;
     if (std::getenv("SAVIOUR_EVAL_DEBUG")) {
       const double n = std::max<size_t>(1, r.frame_ms.size());
       std::printf(

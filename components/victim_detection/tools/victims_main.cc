@@ -51,6 +51,45 @@ std::string LbpDir(const std::string& haar_dir) {
   return (std::filesystem::path(haar_dir).parent_path() / "lbpcascades").string();
 }
 
+// Reads a NumPy .npy file of little-endian float64 (lfw_subset.npy: 200 x 25 x 25 in [0, 1]).
+saviour::Result<std::vector<cv::Mat>> ReadNpyImages(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  char magic[10];
+  if (!in.read(magic, 10) || std::string(magic, 6) != "\x93NUMPY") {
+    return saviour::Status::Error(path + ": not a .npy file");
+  }
+  const int header_len = static_cast<uint8_t>(magic[8]) | (static_cast<uint8_t>(magic[9]) << 8);
+  std::string header(header_len, ' ');
+  in.read(header.data(), header_len);
+  int n = 0, h = 0, w = 0;
+  const auto shape = header.find("'shape': (");
+  if (header.find("'<f8'") == std::string::npos || shape == std::string::npos ||
+      std::sscanf(header.c_str() + shape + 10, "%d, %d, %d", &n, &h, &w) != 3 || n <= 0 || h <= 0 ||
+      w <= 0 || n > 100000 || h > 4096 || w > 4096) {
+    return saviour::Status::Error(path + ": expected float64 images of shape (n, h, w)");
+  }
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < n; ++i) {
+    cv::Mat m(h, w, CV_64F);
+    if (!in.read(reinterpret_cast<char*>(m.data), static_cast<std::streamsize>(h) * w * 8)) {
+      return saviour::Status::Error(path + ": truncated");
+    }
+    cv::Mat gray;
+    m.convertTo(gray, CV_8U, 255.0);
+    images.push_back(gray);
+  }
+  return images;
+}
+
+// Resized to fit in 320x240 (the robots' camera size), R-G-B.
+cv::Mat FitCamera(const cv::Mat& bgr) {
+  const double k = std::min(320.0 / bgr.cols, 240.0 / bgr.rows);
+  cv::Mat resized, rgb;
+  cv::resize(bgr, resized, {}, k, k, k < 1 ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::cvtColor(resized, rgb, cv::COLOR_BGR2RGB);
+  return rgb;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -106,6 +145,12 @@ int main(int argc, char** argv) {
   detect->add_option("--models", models_dir, "Folder of the models")->capture_default_str();
   bool no_gating = false;
   detect->add_flag("--no-skin-gating", no_gating, "Search the whole image, not only near skin");
+  std::string photos_dir;
+  CLI::App* photos = app.add_subcommand(
+      "photos", "Detector on Debian's photos (python3-skimage data: people, other scenes, LFW)");
+  photos->add_option("--dir", photos_dir, "skimage/data folder")->required();
+  photos->add_option("--models", models_dir, "Folder of the models")->capture_default_str();
+  photos->add_option("--haar-dir", haar_dir, "opencv-data Haar cascades")->capture_default_str();
   CLI::App* node = app.add_subcommand("node", "Run the detector on a robot's camera over DDS");
   add_node_options(node);
   node->allow_extras();
@@ -198,6 +243,109 @@ int main(int argc, char** argv) {
     std::printf("%d scenes with a victim at %.1f-%.1f m, %d empty, seed %llu\n", count, min_m,
                 max_m, empty, static_cast<unsigned long long>(seed));
     PrintEvalTable(rows);
+    return 0;
+  }
+
+  if (*photos) {
+    cv::setNumThreads(1);
+    const std::vector<std::string> people = {"astronaut.png", "camera.png"};
+    const std::vector<std::string> others = {"coffee.png",
+                                             "chelsea.png",
+                                             "rocket.jpg",
+                                             "motorcycle_left.png",
+                                             "horse.png",
+                                             "brick.png",
+                                             "grass.png",
+                                             "gravel.png",
+                                             "hubble_deep_field.jpg",
+                                             "retina.jpg",
+                                             "ihc.png",
+                                             "coins.png",
+                                             "moon.png",
+                                             "page.png",
+                                             "text.png",
+                                             "logo.png",
+                                             "color.png",
+                                             "cell.png",
+                                             "microaneurysms.png"};
+    auto load = [&](const std::vector<std::string>& names) {
+      std::vector<std::pair<std::string, cv::Mat>> out;
+      for (const auto& n : names) {
+        cv::Mat bgr = cv::imread(photos_dir + "/" + n, cv::IMREAD_COLOR);
+        if (!bgr.empty()) out.push_back({n, FitCamera(bgr)});
+      }
+      return out;
+    };
+    const auto people_images = load(people), other_images = load(others);
+    std::vector<cv::Mat> faces;
+    auto lfw = ReadNpyImages(photos_dir + "/lfw_subset.npy");
+    if (!lfw.ok()) {
+      std::cerr << "warning: " << lfw.status().message() << "; LFW left out\n";
+    } else {
+      for (const cv::Mat& g : lfw.value()) {
+        cv::Mat big, rgb;
+        cv::resize(g, big, {100, 100}, 0, 0, cv::INTER_LINEAR);
+        cv::cvtColor(big, rgb, cv::COLOR_GRAY2RGB);
+        faces.push_back(rgb);
+      }
+    }
+    if (people_images.empty() && other_images.empty()) {
+      std::cerr << "error: no photos found in " << photos_dir << "\n";
+      return 1;
+    }
+    struct Config {
+      const char* name;
+      bool gating, trained, faces, bodies;
+    };
+    const Config configs[] = {
+        {"stock cascades only", false, false, true, true},
+        {"ours, skin gating on", true, true, true, false},
+        {"ours, skin gating off", false, true, true, false},
+    };
+    std::printf(
+        "| detector | people photos with a victim | other photos with a victim (false) | "
+        "LFW faces with a victim | LFW non-faces with a victim (false) |\n|---|---|---|---|---|\n");
+    for (const Config& c : configs) {
+      DetectorOptions options;
+      options.skin_gating = c.gating;
+      options.trained = c.trained;
+      options.stock_faces = c.faces;
+      options.stock_bodies = c.bodies;
+      auto detector = VictimDetector::Create(options, models_dir, haar_dir, LbpDir(haar_dir));
+      if (!detector.ok()) {
+        std::cerr << "error: " << detector.status().message() << "\n";
+        return 1;
+      }
+      auto hits_in = [&](const std::vector<cv::Mat>& set, std::string* names,
+                         const std::vector<std::pair<std::string, cv::Mat>>* named) {
+        int hits = 0;
+        for (size_t i = 0; i < set.size(); ++i) {
+          auto r = detector.value()->Detect(set[i]);
+          if (r.ok() && !r.value().victims.empty()) {
+            ++hits;
+            if (names && named) *names += " " + (*named)[i].first;
+          }
+        }
+        return hits;
+      };
+      std::vector<cv::Mat> p, o;
+      for (const auto& [n, m] : people_images) p.push_back(m);
+      for (const auto& [n, m] : other_images) o.push_back(m);
+      std::vector<cv::Mat> lfw_faces(faces.begin(),
+                                     faces.begin() + std::min<size_t>(100, faces.size()));
+      std::vector<cv::Mat> lfw_other;
+      if (faces.size() > 100) lfw_other.assign(faces.begin() + 100, faces.end());
+      std::string people_found, others_found;
+      const int ph = hits_in(p, &people_found, &people_images);
+      const int oh = hits_in(o, &others_found, &other_images);
+      const int fh = hits_in(lfw_faces, nullptr, nullptr);
+      const int nh = hits_in(lfw_other, nullptr, nullptr);
+      std::printf("| %s | %d/%zu%s | %d/%zu%s | %d/%zu | %d/%zu |\n", c.name, ph, p.size(),
+                  people_found.empty() ? "" : (" (" + people_found.substr(1) + ")").c_str(), oh,
+                  o.size(),
+                  others_found.empty() ? "" : (" (" + others_found.substr(1) + ")").c_str(), fh,
+                  lfw_faces.size(), nh, lfw_other.size());
+    }
     return 0;
   }
 
