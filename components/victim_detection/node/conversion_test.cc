@@ -17,7 +17,7 @@ sensor_msgs::msg::Image Image(const std::string& encoding, uint32_t w, uint32_t 
   return m;
 }
 
-TEST(ConversionTest, Rgb8AndBgr8ImagesBecomeRgbMatrices) {
+TEST(VictimConversionTest, Rgb8AndBgr8ImagesBecomeRgbMatrices) {
   auto m = Image("rgb8", 4, 2);
   m.data()[0] = 10;  // R of the first pixel
   m.data()[2] = 30;  // B
@@ -30,7 +30,7 @@ TEST(ConversionTest, Rgb8AndBgr8ImagesBecomeRgbMatrices) {
   EXPECT_EQ(swapped.value().at<cv::Vec3b>(0, 0), cv::Vec3b(30, 0, 10));
 }
 
-TEST(ConversionTest, CorruptImagesAreRejectedWithAReason) {
+TEST(VictimConversionTest, CorruptImagesAreRejectedWithAReason) {
   EXPECT_FALSE(ImageToRgb(Image("mono8", 4, 2)).ok());
   EXPECT_FALSE(ImageToRgb(Image("rgb8", 0, 0)).ok());
   auto short_data = Image("rgb8", 4, 2);
@@ -46,7 +46,7 @@ TEST(ConversionTest, CorruptImagesAreRejectedWithAReason) {
   EXPECT_FALSE(ImageToRgb(huge).ok());
 }
 
-TEST(ConversionTest, PoseYawComesFromTheQuaternion) {
+TEST(VictimConversionTest, PoseYawComesFromTheQuaternion) {
   geometry_msgs::msg::PoseStamped p;
   p.pose().position().x(1.5);
   p.pose().position().y(-2);
@@ -60,7 +60,7 @@ TEST(ConversionTest, PoseYawComesFromTheQuaternion) {
   EXPECT_FALSE(PoseFromMessage(p).ok());
 }
 
-TEST(ConversionTest, AReportCarriesTheFusedVictimAndASnapshot) {
+TEST(VictimConversionTest, AReportCarriesTheFusedVictimAndASnapshot) {
   TrackedVictim v;
   v.id = "robot1/3";
   v.position = {4, 5};
