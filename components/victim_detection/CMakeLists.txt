@@ -47,7 +47,8 @@ endforeach()
 
 saviour_test(victim_detection_node_test
   SRCS node/conversion_test.cc node/victim_node_test.cc tools/scenes_test.cc
-  DEPS saviour_victim_detection_node saviour_victim_detection_tools saviour_simulator_node)
+  DEPS saviour_victim_detection_node saviour_victim_detection_tools saviour_simulator_node
+  TIMEOUT 120)
 if(TARGET victim_detection_node_test)
   target_compile_definitions(victim_detection_node_test PRIVATE
                              SAVIOUR_HAARCASCADES_DIR="${OPENCV_HAARCASCADES_DIR}")

@@ -7,6 +7,7 @@
 #include "saviour/victim_detection/localisation.h"
 #include "saviour/victim_detection/victim_detector.h"
 #include "textures.h"
+#include "training.h"
 
 namespace saviour::victims {
 namespace {
@@ -96,6 +97,39 @@ TEST_F(ScenesTest, SpecsAreReproducibleForASeed) {
   }
   const Scene x = renderer_->Render(a[0]), y = renderer_->Render(b[0]);
   EXPECT_EQ(cv::countNonZero(x.rgb.reshape(1) != y.rgb.reshape(1)), 0);
+}
+
+}  // namespace
+}  // namespace saviour::victims
+
+namespace saviour::victims {
+namespace {
+
+const std::string kSourceDir = SAVIOUR_SOURCE_DIR;
+
+// The training command's path end to end on a small set: models that load and find a victim.
+TEST(TrainingTest, ASmallTrainingRunWritesModelsTheDetectorLoads) {
+  auto textures = simulator::LoadVictimTextures(kSourceDir + "/launch_configs/textures");
+  ASSERT_TRUE(textures.ok());
+  const SceneRenderer renderer(std::move(textures).value());
+  std::vector<Scene> scenes;
+  for (const auto& spec : MakeSceneSpecs(90, 30, 1.5, 3.0, 7))
+    scenes.push_back(renderer.Render(spec));
+  const std::string dir = ::testing::TempDir() + "/victim_models";
+  TrainOptions options;
+  options.hard_negative_rounds = 1;
+  ASSERT_TRUE(TrainModels(scenes, options, dir).ok());
+  const std::string haar = SAVIOUR_HAARCASCADES_DIR;
+  auto detector = VictimDetector::Create({}, dir, haar, haar + "/../lbpcascades");
+  ASSERT_TRUE(detector.ok()) << detector.status().message();
+  SceneSpec spec;
+  spec.distance_m = 2.0;
+  spec.seed = 3;
+  auto result = detector.value()->Detect(renderer.Render(spec).rgb);
+  ASSERT_TRUE(result.ok());
+  EXPECT_EQ(result.value().victims.size(), 1u);
+  // Nothing to learn from: a clear error.
+  EXPECT_FALSE(TrainModels({}, options, dir).ok());
 }
 
 }  // namespace

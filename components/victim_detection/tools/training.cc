@@ -286,10 +286,7 @@ void PrintEvalTable(const std::vector<EvalRow>& rows) {
         r.errors_m.empty()
             ? 0
             : std::accumulate(r.errors_m.begin(), r.errors_m.end(), 0.0) / r.errors_m.size();
-    const double mean_ms =
-        r.frame_ms.empty()
-            ? 0
-            : std::accumulate(r.frame_ms.begin(), r.frame_ms.end(), 0.0) / r.frame_ms.size();
+
     std::printf(
         "| %s | %.3f (%d/%d) | %.3f (%d/%d) | %.2f | %.2f | %.2f | %d/%d | %.2f / %.2f | %.1f / "
         "%.1f |\n",
@@ -300,7 +297,6 @@ void PrintEvalTable(const std::vector<EvalRow>& rows) {
         ratio(r.found_by_posture[0], r.detectable_by_posture[0]), r.empty_with_detection,
         r.empty_scenes, mean_error, Percentile(r.errors_m, 0.9), Percentile(r.frame_ms, 0.5),
         Percentile(r.frame_ms, 0.9));
-    (void)mean_ms;
     if (std::getenv("SAVIOUR_EVAL_DEBUG")) {
       const double n = std::max<size_t>(1, r.frame_ms.size());
       std::printf(
