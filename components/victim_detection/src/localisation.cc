@@ -96,11 +96,9 @@ Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& h,
     const double laser_bearing = std::atan2(ly, lx), distance = std::hypot(lx, ly);
     if (auto wall = LaserRangeAlong(*scan, laser_bearing);
         wall && distance > *wall + options.laser_margin_m) {
-      // In front of what the laser sees along that bearing, not behind it.
-      const double k = *wall / distance;
-      fix.robot = {scan->mount_forward_m + lx * k, ly * k};
-      fix.depth_m = fix.robot.x - camera.mount_forward_m;
-      fix.laser_limited = true;
+      // Well behind what the laser sees along that bearing: no victim can be there, so the
+      // detection (or its range) is wrong.
+      return Status::Error("localise: estimate behind the wall the laser sees");
     }
   }
   fix.range_m = std::hypot(fix.robot.x, fix.robot.y);

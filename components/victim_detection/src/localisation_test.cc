@@ -52,7 +52,6 @@ TEST(LocalisationTest, AnUprightVictimIsPlacedWhereItWasDrawn) {
     EXPECT_NEAR(fix.value().map.x, x, 1e-6);
     EXPECT_NEAR(fix.value().map.y, y, 1e-6);
     EXPECT_NEAR(fix.value().bearing_rad, std::atan2(y, x - 0.2), 1e-6);
-    EXPECT_FALSE(fix.value().laser_limited);
   }
 }
 
@@ -81,7 +80,7 @@ TEST(LocalisationTest, ALyingVictimUsesItsHeightAndFloorContact) {
   EXPECT_NEAR(fix.value().robot.y, 0, 1e-6);
 }
 
-TEST(LocalisationTest, TheLaserPullsBackAnEstimateFarBehindAWall) {
+TEST(LocalisationTest, AnEstimateFarBehindTheWallTheLaserSeesIsRejected) {
   ScanView scan;
   scan.angle_min_rad = -M_PI / 2;
   scan.angle_increment_rad = M_PI / 180;
@@ -90,13 +89,11 @@ TEST(LocalisationTest, TheLaserPullsBackAnEstimateFarBehindAWall) {
   scan.ranges_m.assign(181, 2.0f);  // a wall 2 m away everywhere
   // A (wrong) estimate at 4.2 m: more than the 1 m margin behind the wall.
   auto fix = Localise(kCamera, UprightAt(4.2, 0), {}, &scan, {});
-  ASSERT_TRUE(fix.ok());
-  EXPECT_TRUE(fix.value().laser_limited);
-  EXPECT_NEAR(fix.value().range_m, 2.0, 1e-6);
+  ASSERT_FALSE(fix.ok());
+  EXPECT_NE(fix.status().message().find("behind the wall"), std::string::npos);
   // Within the margin (a low obstacle the laser hits in front of the victim): kept.
   auto near = Localise(kCamera, UprightAt(2.6, 0), {}, &scan, {});
   ASSERT_TRUE(near.ok());
-  EXPECT_FALSE(near.value().laser_limited);
   EXPECT_NEAR(near.value().range_m, 2.6, 1e-6);
 }
 

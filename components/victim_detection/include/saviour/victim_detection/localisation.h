@@ -1,7 +1,7 @@
 // Localisation of a victim hypothesis: image column -> bearing (camera intrinsics and mount)
-// -> range (the figure's apparent size or its floor contact, bounded by the laser range along
-// that bearing: a victim cannot be behind the wall the laser sees) -> robot frame -> map frame
-// (the robot's pose). Pure functions; thread-safe.
+// -> range (the figure's apparent size or its floor contact, checked against the laser range
+// along that bearing: a victim cannot be behind the wall the laser sees) -> robot frame -> map
+// frame (the robot's pose). Pure functions; thread-safe.
 #ifndef SAVIOUR_VICTIM_DETECTION_LOCALISATION_H_
 #define SAVIOUR_VICTIM_DETECTION_LOCALISATION_H_
 
@@ -51,8 +51,8 @@ struct LocalisationOptions {
   double lying_length_m = 1.7;  // a lying victim's length ...
   double lying_height_m = 0.4;  // ... and height on its side
   double max_range_m = 8.0;     // farther estimates are rejected
-  // An estimate more than this beyond the laser's range along its bearing is pulled back to
-  // that range. Not less: the laser also hits low obstacles that hide only a victim's legs.
+  // An estimate more than this beyond the laser's range along its bearing is rejected. Not
+  // less: the laser also hits low obstacles that hide only a victim's legs.
   double laser_margin_m = 1.0;
 };
 
@@ -62,7 +62,6 @@ struct VictimFix {
   double range_m = 0;      // from the robot's centre
   Point2 robot;            // robot frame (x forward, y left)
   Point2 map;
-  bool laser_limited = false;  // the laser range along the bearing cut the estimate
 };
 
 // Bearing of image column `u` (pixels, left positive), in the camera's frame.
@@ -79,7 +78,8 @@ Point2 MapFromRobot(const Pose2D& map_from_robot, const Point2& robot);
 std::optional<double> LaserRangeAlong(const ScanView& scan, double bearing_rad);
 
 // Localises one hypothesis. Fails (with the reason) on a degenerate box, a box cut by the left
-// or right image border, a camera model without intrinsics, or an estimate beyond max_range_m.
+// or right image border, a camera model without intrinsics, an estimate beyond max_range_m, or
+// one more than laser_margin_m behind the laser's range along its bearing.
 Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& hypothesis,
                            const Pose2D& map_from_robot, const ScanView* scan,
                            const LocalisationOptions& options);
