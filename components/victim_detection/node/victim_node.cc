@@ -26,6 +26,7 @@ Status ApplyParameters(const dds::Parameters& parameters, VictimNodeOptions* o) 
       {"detector.upright_threshold", &o->detector.upright_threshold},
       {"detector.lying_threshold", &o->detector.lying_threshold},
       {"detector.min_confidence", &o->detector.combiner.min_confidence},
+      {"detector.hog_scale", &o->detector.hog_scale},
       {"tracker.gate_m", &o->tracker.gate_m},
       {"tracker.probable_confidence", &o->tracker.probable_confidence},
       {"tracker.definite_confidence", &o->tracker.definite_confidence},
@@ -35,6 +36,7 @@ Status ApplyParameters(const dds::Parameters& parameters, VictimNodeOptions* o) 
   };
   std::map<std::string, int*> ints = {{"tracker.probable_hits", &o->tracker.probable_hits},
                                       {"tracker.definite_hits", &o->tracker.definite_hits},
+                                      {"detector.hog_stride_px", &o->detector.hog_stride_px},
                                       {"jpeg_quality", &o->jpeg_quality}};
   std::map<std::string, bool*> bools = {{"detector.skin_gating", &o->detector.skin_gating},
                                         {"detector.stock_faces", &o->detector.stock_faces},
@@ -61,6 +63,10 @@ Status ApplyParameters(const dds::Parameters& parameters, VictimNodeOptions* o) 
   }
   if (!(o->horizontal_fov_rad > 0.1 && o->horizontal_fov_rad < 3.0)) {
     return Status::Error("camera.horizontal_fov_rad must be in (0.1, 3.0)");
+  }
+  if (!(o->detector.hog_scale >= 1.01 && o->detector.hog_scale <= 2) ||
+      o->detector.hog_stride_px < 4 || o->detector.hog_stride_px % 4 != 0) {
+    return Status::Error("need 1.01 <= detector.hog_scale <= 2, detector.hog_stride_px 4, 8, ...");
   }
   if (o->tracker.probable_hits < 1 || o->tracker.definite_hits < o->tracker.probable_hits) {
     return Status::Error("need 1 <= tracker.probable_hits <= tracker.definite_hits");

@@ -129,6 +129,12 @@ TEST_F(VictimNodeTest, UnknownParametersAreErrors) {
   VictimNodeOptions options;
   ASSERT_TRUE(ApplyParameters(parameters, &options).ok());
   EXPECT_EQ(options.tracker.gate_m, 0.8);
+  ASSERT_TRUE(parameters.SetFromArgument("detector.hog_stride_px:=8").ok());
+  ASSERT_TRUE(ApplyParameters(parameters, &options).ok());
+  EXPECT_EQ(options.detector.hog_stride_px, 8);
+  ASSERT_TRUE(parameters.SetFromArgument("detector.hog_stride_px:=6").ok());
+  EXPECT_FALSE(ApplyParameters(parameters, &options).ok());
+  ASSERT_TRUE(parameters.SetFromArgument("detector.hog_stride_px:=8").ok());
   ASSERT_TRUE(parameters.SetFromArgument("tracker.gait_m:=0.8").ok());
   EXPECT_FALSE(ApplyParameters(parameters, &options).ok());
 }
