@@ -117,3 +117,9 @@ set_target_properties(ground_truth_pose_fixture PROPERTIES
 saviour_test(victim_process_test SRCS victims/victim_process_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 180)
 add_dependencies(victim_process_test saviour-sim saviour-victims saviour ground_truth_pose_fixture)
+
+# The mission through saviour launch (launch_configs/test_mission.yaml), judged by the simulator.
+saviour_test(mission_launch_test SRCS mission/mission_launch_test.cc
+  DEPS saviour_test_support TIMEOUT 300)
+add_dependencies(mission_launch_test saviour-launch saviour-sim saviour-slam saviour-navigation
+                 saviour)
