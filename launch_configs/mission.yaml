@@ -4,7 +4,7 @@
 #   build/bin/saviour launch launch_configs/mission.yaml [robots:=2] [world:=...] [robot_dds:=cyclonedds]
 #
 # Robot k's onboard domain is domain_base + k, the station's is domain_base (docs/TOPICS.md).
-# Components join as they land (victims, routing, station: see the issues).
+# Components join as they land (routing and the station: see the issues).
 arguments:
   robots: {default: 3, description: "robots (1..4: each needs a start_robotK)"}
   world: $(dir)/worlds/collapsed_building.yaml
@@ -41,6 +41,12 @@ robot_template:
              "$(word 3 $(arg start_$(robot)))"]
       domain: $(eval $(arg domain_base) + $(index))
       wait_for: [{topic: /clock}]
+      respawn: true
+    - name: victims
+      executable: saviour-victims
+      args: [node, --robot, $(robot), --use-sim-time]
+      domain: $(eval $(arg domain_base) + $(index))
+      wait_for: [{topic: /$(robot)/pose}]
       respawn: true
     - name: navigation
       executable: saviour-navigation

@@ -122,4 +122,4 @@ add_dependencies(victim_process_test saviour-sim saviour-victims saviour ground_
 saviour_test(mission_launch_test SRCS mission/mission_launch_test.cc
   DEPS saviour_test_support TIMEOUT 300)
 add_dependencies(mission_launch_test saviour-launch saviour-sim saviour-slam saviour-navigation
-                 saviour)
+                 saviour-victims saviour)

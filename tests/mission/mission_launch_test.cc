@@ -1,5 +1,6 @@
 // The mission as users start it: `saviour launch launch_configs/test_mission.yaml` — the
-// simulator and, per robot, SLAM and exploring navigation, every component its own process.
+// simulator and, per robot, SLAM, victim detection and exploring navigation, every component
+// its own process.
 // Two robots explore the test room for a simulated minute at twice real time: nothing may
 // collide, they must sweep most of the room, and every component must stop cleanly. Domains
 // 127-129.
