@@ -38,8 +38,9 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("coverage.camera_fov_rad", &o.coverage.camera_fov_rad);
   b.Bind("coverage.clear_range_m", &o.coverage.clear_range_m);
   b.Bind("coverage.wall_margin_m", &o.coverage.wall_margin_m);
-  b.Bind("coverage.attraction_length_m", &o.coverage.attraction_length_m);
-  b.Bind("coverage.attraction_radius_m", &o.coverage.attraction_radius_m);
+  b.Bind("coverage.min_target_distance_m", &o.coverage.min_target_distance_m);
+  b.Bind("coverage.lookahead_m", &o.coverage.lookahead_m);
+  b.Bind("coverage.search_radius_m", &o.coverage.search_radius_m);
   b.Bind("max_speed_mps", &o.max_speed_mps);
   b.Bind("max_turn_rps", &o.max_turn_rps);
   b.Bind("turn_gain", &o.turn_gain);

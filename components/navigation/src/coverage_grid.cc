@@ -1,6 +1,8 @@
 #include "saviour/navigation/coverage_grid.h"
 
+#include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace saviour::navigation {
 namespace {
@@ -39,20 +41,44 @@ void CoverageGrid::AddScan(const Pose2& pose, const std::vector<Beam>& beams) {
 }
 
 Vec2 CoverageGrid::Attraction(const Vec2& position) const {
-  Vec2 sum = Vec2::Zero();
-  double total_weight = 0;
-  const double radius_squared = options_.attraction_radius_m * options_.attraction_radius_m;
-  for (const auto& [key, flags] : cells_) {
-    if (flags != kTraversable) continue;  // traversable and not cleared
-    const Vec2 towards = Centre(key) - position;
-    const double distance_squared = towards.squaredNorm();
-    if (distance_squared > radius_squared || distance_squared < 1e-6) continue;
-    const double distance = std::sqrt(distance_squared);
-    const double weight = std::exp(-distance / options_.attraction_length_m);
-    sum += weight * towards / distance;
-    total_weight += weight;
+  // Breadth-first over traversable cells (8-connected) from the robot's cell.
+  const int64_t start = Key(position);
+  const int64_t row = 2 * kOffset;
+  const int64_t steps[8] = {1, -1, row, -row, row + 1, row - 1, -row + 1, -row - 1};
+  const int max_depth = static_cast<int>(options_.search_radius_m / options_.cell_m);
+  const int min_depth =
+      static_cast<int>(std::ceil(options_.min_target_distance_m / options_.cell_m));
+  std::unordered_map<int64_t, int64_t> parent{{start, start}};
+  std::vector<int64_t> frontier{start}, next;
+  int64_t target = start;
+  for (int depth = 0; depth < max_depth && !frontier.empty() && target == start; ++depth) {
+    next.clear();
+    for (int64_t cell : frontier) {
+      for (int64_t step : steps) {
+        const int64_t neighbour = cell + step;
+        auto it = cells_.find(neighbour);
+        if (it == cells_.end() || !(it->second & kTraversable) || parent.count(neighbour)) {
+          continue;
+        }
+        parent[neighbour] = cell;
+        if (it->second == kTraversable && depth + 1 >= min_depth) {
+          target = neighbour;  // uncleared
+          break;
+        }
+        next.push_back(neighbour);
+      }
+      if (target != start) break;
+    }
+    frontier.swap(next);
   }
-  return total_weight > 0 ? Vec2(sum / total_weight) : Vec2::Zero();
+  if (target == start) return Vec2::Zero();
+  // Walk back from the target to the cell lookahead_m from the robot along the path.
+  std::vector<int64_t> path;
+  for (int64_t cell = target; cell != start; cell = parent.at(cell)) path.push_back(cell);
+  const size_t ahead = std::min(
+      path.size(), static_cast<size_t>(std::max(1.0, options_.lookahead_m / options_.cell_m)));
+  const Vec2 towards = Centre(path[path.size() - ahead]) - position;
+  return towards.norm() > 1e-9 ? Vec2(towards.normalized()) : Vec2::Zero();
 }
 
 size_t CoverageGrid::traversable_cells() const { return cells_.size(); }

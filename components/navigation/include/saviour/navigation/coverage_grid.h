@@ -1,8 +1,11 @@
 // CoverageGrid: what the robot knows of the floor, for force 4 ("traversable but uncleared
 // areas attract"). A cell is traversable once a laser beam has crossed it, and cleared once
 // it was inside the camera's view within `clear_range_m` (close enough for the victim
-// detector) with nothing in between. Attraction() points towards the nearby uncleared
-// traversable cells, nearer ones weighing more. Not thread-safe.
+// detector) with nothing in between. Attraction() leads towards the nearest uncleared
+// traversable cell *along traversable cells* (breadth-first), so it points at the door of an
+// unseen room rather than at the wall in front of it: the paper's force measured as a path,
+// which keeps the field out of the local minimum every closed wall would otherwise be.
+// Not thread-safe.
 #ifndef SAVIOUR_NAVIGATION_COVERAGE_GRID_H_
 #define SAVIOUR_NAVIGATION_COVERAGE_GRID_H_
 
@@ -19,8 +22,9 @@ struct CoverageOptions {
   double camera_fov_rad = 1.0471975511965976;  // the simulator's camera: 60 degrees
   double clear_range_m = 3.5;                  // the detector's reach
   double wall_margin_m = 0.35;                 // cells this close to a hit are not traversable
-  double attraction_length_m = 4.0;            // weights fall as exp(-d / length)
-  double attraction_radius_m = 15.0;           // cells farther away are ignored
+  double min_target_distance_m = 1.0;  // nearer uncleared cells are left to the camera's sweep
+  double lookahead_m = 1.5;            // the force points at the path this far ahead
+  double search_radius_m = 40.0;       // path length beyond which nothing attracts
 };
 
 // One laser beam in the map frame: from the sensor, in `direction`, free up to `range_m`
@@ -39,7 +43,8 @@ class CoverageGrid {
   // view, up to clear_range_m, also clear what they cross (line of sight).
   void AddScan(const Pose2& pose, const std::vector<Beam>& beams);
 
-  // Direction (magnitude <= 1) towards nearby uncleared traversable cells; zero if none.
+  // Unit vector towards the path to the nearest uncleared traversable cell (path length at
+  // least min_target_distance_m); zero if none is reachable.
   Vec2 Attraction(const Vec2& position) const;
 
   size_t traversable_cells() const;
