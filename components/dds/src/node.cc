@@ -10,6 +10,13 @@ namespace saviour::dds {
 
 SubscriptionBase::~SubscriptionBase() = default;
 
+Result<NodeOptions> ParseNodeArguments(const std::vector<std::string>& arguments,
+                                       NodeOptions defaults) {
+  std::vector<const char*> argv{"node"};
+  for (const std::string& argument : arguments) argv.push_back(argument.c_str());
+  return ParseNodeArguments(static_cast<int>(argv.size()), argv.data(), std::move(defaults));
+}
+
 Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOptions defaults) {
   NodeOptions options = std::move(defaults);
   // A launcher sets these for every component it starts; the arguments below override them.

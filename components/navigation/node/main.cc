@@ -17,15 +17,11 @@ namespace {
 
 using saviour::navigation::Mode;
 
-int RunNode(const char* argv0, const std::string& robot, const std::string& team,
-            const std::string& mode, const std::vector<double>& station,
-            const std::vector<std::string>& extras) {
-  std::vector<const char*> node_argv{argv0};
-  for (const auto& e : extras) node_argv.push_back(e.c_str());
+int RunNode(const std::string& robot, const std::string& team, const std::string& mode,
+            const std::vector<double>& station, const std::vector<std::string>& extras) {
   saviour::dds::NodeOptions defaults;
   defaults.name = "navigation";
-  auto node_options = saviour::dds::ParseNodeArguments(static_cast<int>(node_argv.size()),
-                                                       node_argv.data(), defaults);
+  auto node_options = saviour::dds::ParseNodeArguments(extras, defaults);
   if (!node_options.ok()) {
     std::cerr << "error: " << node_options.status().message() << "\n";
     return 2;
@@ -84,5 +80,5 @@ int main(int argc, char** argv) {
       ->expected(2);
   node->allow_extras();
   CLI11_PARSE(app, argc, argv);
-  return RunNode(argv[0], robot, team, mode, station, node->remaining());
+  return RunNode(robot, team, mode, station, node->remaining());
 }

@@ -155,14 +155,9 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  std::vector<const char*> node_argv{argv[0]};
-  for (const auto& e : extras) {
-    node_argv.push_back(e.c_str());
-  }
   saviour::dds::NodeOptions defaults;
   defaults.name = "simulator";
-  auto node_options = saviour::dds::ParseNodeArguments(static_cast<int>(node_argv.size()),
-                                                       node_argv.data(), defaults);
+  auto node_options = saviour::dds::ParseNodeArguments(extras, defaults);
   if (!node_options.ok()) {
     std::cerr << "error: " << node_options.status().message() << "\n";
     return 2;

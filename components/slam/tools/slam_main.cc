@@ -117,7 +117,7 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
 }
 
 // `node`: SlamNode on DDS until SIGINT/SIGTERM; prints the counters on exit.
-int RunNode(const char* argv0, const std::string& robot, const std::vector<double>& initial_pose,
+int RunNode(const std::string& robot, const std::vector<double>& initial_pose,
             const std::vector<std::string>& extras) {
   for (const auto& e : extras) {
     if (e == "--namespace") {
@@ -126,12 +126,9 @@ int RunNode(const char* argv0, const std::string& robot, const std::vector<doubl
       return 2;
     }
   }
-  std::vector<const char*> node_argv{argv0};
-  for (const auto& e : extras) node_argv.push_back(e.c_str());
   saviour::dds::NodeOptions defaults;
   defaults.name = "slam";
-  auto node_options = saviour::dds::ParseNodeArguments(static_cast<int>(node_argv.size()),
-                                                       node_argv.data(), defaults);
+  auto node_options = saviour::dds::ParseNodeArguments(extras, defaults);
   if (!node_options.ok()) {
     std::cerr << "error: " << node_options.status().message() << "\n";
     return 2;
@@ -206,6 +203,6 @@ int main(int argc, char** argv) {
       "(components/slam/README.md).");
 
   CLI11_PARSE(app, argc, argv);
-  if (*node) return RunNode(argv[0], robot, initial_pose, node->remaining());
+  if (*node) return RunNode(robot, initial_pose, node->remaining());
   return Run(carmen, out, timing, !no_loop, online, overrides);
 }

@@ -235,14 +235,11 @@ void add_node_options(CLI::App* app) {
       "-p name:=value --log-level L. Parameters: components/victim_detection/README.md.");
 }
 
-int RunVictimNode(const char* argv0, const std::vector<std::string>& remaining) {
+int RunVictimNode(const std::vector<std::string>& remaining) {
   const CommandLine& c = Line();
-  std::vector<const char*> node_argv{argv0};
-  for (const auto& e : remaining) node_argv.push_back(e.c_str());
   dds::NodeOptions defaults;
   defaults.name = "victim_detection";
-  auto node_options =
-      dds::ParseNodeArguments(static_cast<int>(node_argv.size()), node_argv.data(), defaults);
+  auto node_options = dds::ParseNodeArguments(remaining, defaults);
   if (!node_options.ok()) {
     std::cerr << "error: " << node_options.status().message() << "\n";
     return 2;

@@ -80,7 +80,7 @@ class VictimNode {
 // The `node` subcommand: its options on `app`, and running it with the remaining arguments
 // (the standard node arguments). Returns the process exit code.
 void add_node_options(CLI::App* app);
-int RunVictimNode(const char* argv0, const std::vector<std::string>& remaining);
+int RunVictimNode(const std::vector<std::string>& remaining);
 
 }  // namespace saviour::victims
 

@@ -156,7 +156,7 @@ int main(int argc, char** argv) {
   node->allow_extras();
 
   CLI11_PARSE(app, argc, argv);
-  if (*node) return RunVictimNode(argv[0], node->remaining());
+  if (*node) return RunVictimNode(node->remaining());
 
   if (*dataset || *train || *eval) {
     if (count < 0 || empty < 0 || !(min_m > 0 && max_m >= min_m)) {

@@ -42,6 +42,9 @@ struct NodeOptions {
 // --log-level L. Unknown arguments are an error. `defaults` provides the name and fallbacks;
 // $SAVIOUR_DOMAIN_ID and $SAVIOUR_NAMESPACE (set by `saviour launch`) come before the arguments.
 Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOptions defaults);
+// The same for the arguments a command-line parser left over (CLI11's remaining()).
+Result<NodeOptions> ParseNodeArguments(const std::vector<std::string>& arguments,
+                                       NodeOptions defaults);
 
 // Counters every endpoint keeps; read them from the executor thread.
 struct EndpointCounters {
