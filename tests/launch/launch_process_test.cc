@@ -95,13 +95,14 @@ std::vector<pid_t> Survivors(const std::vector<pid_t>& pids) {
   return alive;
 }
 
+// Participants' own segments, not their lock files (_el) nor the port segments
+// (fastrtps_portN) that participants share and Fast DDS may leave behind by design.
 std::set<std::string> FastDdsSegments() {
   std::set<std::string> files;
   for (const auto& entry : fs::directory_iterator("/dev/shm")) {
     const std::string name = entry.path().filename();
-    // Segments only; their lock files (_el, _sl) and semaphores go with them.
-    if (name.rfind("fastrtps_", 0) == 0 && name.find("_el") == std::string::npos &&
-        name.find("_sl") == std::string::npos) {
+    if (name.rfind("fastrtps_", 0) == 0 && name.rfind("fastrtps_port", 0) != 0 &&
+        name.find("_el") == std::string::npos && name.find("_sl") == std::string::npos) {
       files.insert(name);
     }
   }

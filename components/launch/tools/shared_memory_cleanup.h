@@ -1,15 +1,15 @@
-// Removes Fast DDS shared-memory files that no live process uses. A component killed with
-// SIGKILL cannot remove its own; Fast DDS's `fastdds shm clean` removes those whose lock file
-// is free, and this also removes port segments that lost their lock file (left when a
-// respawned participant took over a dead one's port and then exited cleanly) and that no
-// process maps. Files of live participants, of any program, are left alone.
+// Removes the shared-memory files of Fast DDS participants that no longer exist (a component
+// killed with SIGKILL cannot remove its own), with Fast DDS's own `fastdds shm clean`, which
+// checks each file's lock so that live participants of any program keep theirs. Port
+// segments a dead participant shared with a later one can outlive both (they have no lock
+// of their own); removing those by guesswork broke live participants of other programs, so
+// they are left alone.
 #ifndef SAVIOUR_LAUNCH_TOOLS_SHARED_MEMORY_CLEANUP_H_
 #define SAVIOUR_LAUNCH_TOOLS_SHARED_MEMORY_CLEANUP_H_
 
 namespace saviour::launch {
 
-// Returns the number of files removed by the second step.
-int CleanStaleFastDdsSharedMemory();
+void CleanStaleFastDdsSharedMemory();
 
 }  // namespace saviour::launch
 

@@ -203,7 +203,8 @@ NavigationOutput Navigator::Update(double time_s) {
   switch (mode_) {
     case Mode::kTeleop: {
       if (time_s - teleop_time_ <= options_.teleop_timeout_s) {
-        output.linear_mps = LimitSpeed(teleop_linear_, scan_points_, options_.safety);
+        output.linear_mps =
+            LimitSpeed(teleop_linear_, teleop_angular_, scan_points_, options_.safety);
         output.safety_limited = output.linear_mps != teleop_linear_;
         output.angular_rps = teleop_angular_;
       }
@@ -252,7 +253,7 @@ NavigationOutput Navigator::FollowField(NavigationOutput output) {
     linear = options_.max_speed_mps * alignment * alignment *
              std::min(1.0, total.norm() / options_.force_for_full_speed);
   }
-  output.linear_mps = LimitSpeed(linear, scan_points_, options_.safety);
+  output.linear_mps = LimitSpeed(linear, angular, scan_points_, options_.safety);
   output.safety_limited = output.linear_mps < linear - 1e-9;
   output.angular_rps = angular;
   return output;

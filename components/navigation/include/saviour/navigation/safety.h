@@ -1,6 +1,7 @@
 // The hard safety layer: whatever the forces say, the robot never drives into what its laser
-// sees. A forward speed is allowed only if the corridor the robot sweeps while braking from it
-// (plus a margin) is free; turning in place is always allowed. Pure.
+// sees. A speed is allowed only if the disc (plus a margin) stays clear of every return along
+// the arc it sweeps while braking from it — the arc of the commanded turn, not just the
+// straight corridor ahead; turning in place is always allowed. Pure.
 #ifndef SAVIOUR_NAVIGATION_SAFETY_H_
 #define SAVIOUR_NAVIGATION_SAFETY_H_
 
@@ -17,11 +18,11 @@ struct SafetyOptions {
   double reaction_time_s = 0.15;   // one scan period plus latency
 };
 
-// Largest forward speed in [0, requested] that can stop before hitting any of `points` (the
-// live scan, robot frame: x forward). A negative request (backing up) is limited the same way
-// by points behind.
-double LimitSpeed(double requested_mps, const std::vector<Vec2>& points_robot_frame,
-                  const SafetyOptions& options);
+// Largest speed in [0, requested] (same sign) that, driving the arc of (requested,
+// angular_rps), can stop before the disc touches any of `points` (the live scan, robot frame:
+// x forward). A negative request (backing up) is limited the same way.
+double LimitSpeed(double requested_mps, double angular_rps,
+                  const std::vector<Vec2>& points_robot_frame, const SafetyOptions& options);
 
 }  // namespace saviour::navigation
 
