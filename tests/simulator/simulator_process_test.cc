@@ -81,7 +81,14 @@ TEST(SimulatorProcessTest, EveryRobotTopicIsOnItsOwnDomain) {
       Args({kSaviour, "sim", "run", "--world", kWorlds + "/test_room.yaml", "--robots", "2",
             "--domain-base", "105", "--duration", "60", "--real-time-factor", "2"}));
   ASSERT_TRUE(sim.WaitForOutput("running", 20s)) << sim.err();
+  // Discovery of a just-started simulator can take longer than one listing window on a loaded
+  // machine: list again until robot2's topics show up (or give up after ten windows).
   auto robot2 = RunProcess(Args({kSaviour, "topic", "list", "-t", "--domain", "107"}), 20s);
+  for (int attempt = 0;
+       attempt < 10 && robot2.out.find("/robot2/camera/image/compressed") == std::string::npos;
+       ++attempt) {
+    robot2 = RunProcess(Args({kSaviour, "topic", "list", "-t", "--domain", "107"}), 20s);
+  }
   for (const char* topic :
        {"/clock [rosgraph_msgs/msg/Clock]", "/robot2/scan [sensor_msgs/msg/LaserScan]",
         "/robot2/odom [nav_msgs/msg/Odometry]", "/robot2/battery [sensor_msgs/msg/BatteryState]",
