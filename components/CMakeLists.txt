@@ -1,6 +1,7 @@
 add_subdirectory(dds)
 add_subdirectory(launch)
 add_subdirectory(navigation)
+add_subdirectory(routing)
 add_subdirectory(slam)
 add_subdirectory(simulator)
 add_subdirectory(bag)

@@ -1,0 +1,16 @@
+# components/routing: the paper's routing layer (section 5). The library is pure (no DDS):
+# link state, shortest paths, reliable delivery, the journal and the Router core; node/ is the
+# DDS side (saviour-routing), the only bridge between a node's own domain and the air.
+
+find_package(ZLIB REQUIRED)
+
+saviour_library(saviour_routing
+  SRCS src/duplicate_filter.cc src/journal.cc src/link_state.cc src/reliable_delivery.cc
+       src/router.cc src/token_bucket.cc
+  PUBLIC_DEPS saviour_dds_api
+  DEPS ZLIB::ZLIB)
+
+saviour_test(routing_unit_test
+  SRCS src/duplicate_filter_test.cc src/journal_test.cc src/link_state_test.cc
+       src/reliable_delivery_test.cc src/router_test.cc src/token_bucket_test.cc
+  DEPS saviour_routing)
