@@ -123,3 +123,8 @@ saviour_test(mission_launch_test SRCS mission/mission_launch_test.cc
   DEPS saviour_test_support TIMEOUT 300)
 add_dependencies(mission_launch_test saviour-launch saviour-sim saviour-slam saviour-navigation
                  saviour-victims saviour)
+
+# Routing: relaying across the emulated radio with real processes (domains 47-50, 71-74, 223-226).
+saviour_test(routing_process_test SRCS routing/routing_process_test.cc
+  DEPS saviour_test_support saviour_dds TIMEOUT 400)
+add_dependencies(routing_process_test saviour saviour-sim saviour-routing)
