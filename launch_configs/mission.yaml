@@ -3,8 +3,8 @@
 #
 #   build/bin/saviour launch launch_configs/mission.yaml [robots:=2] [world:=...] [robot_dds:=cyclonedds]
 #
-# Robot k's onboard domain is domain_base + k, the station's is domain_base (docs/TOPICS.md).
-# Components join as they land (routing and the station: see the issues).
+# Robot k's onboard domain is domain_base + k, the station's is domain_base, and only the
+# routing components join the air domain (docs/TOPICS.md, docs/ROUTING.md).
 arguments:
   robots: {default: 3, description: "robots (1..4: each needs a start_robotK)"}
   world: $(dir)/worlds/collapsed_building.yaml
@@ -14,6 +14,8 @@ arguments:
   start_robot3: "2.4 29.4 0"
   start_robot4: "2.4 30.6 0"
   domain_base: 10
+  air_domain: {default: "$(eval $(arg domain_base) + 9)", description: "DDS domain of the radio"}
+  air_loss: {default: 0, description: "extra loss per radio hop, 0..0.99 (on top of the propagation model)"}
   station_dds: {default: fastdds, description: DDS vendor of the simulator and station}
   robot_dds: {default: fastdds, description: DDS vendor of every robot's components}
   real_time_factor: 1
@@ -29,11 +31,26 @@ components:
            --seed, $(arg seed)]
     dds: $(arg station_dds)
     required: true
+  - name: station_routing
+    executable: saviour-routing
+    args: [node, --id, station, --team, $(team), --air-domain, $(arg air_domain),
+           --air-loss, $(arg air_loss), --seed, $(arg seed), --use-sim-time]
+    domain: $(arg domain_base)
+    dds: $(arg station_dds)
+    wait_for: [{topic: /clock}]
+    respawn: true
 
 robots: $(arg robots)
 robot_template:
   dds: $(arg robot_dds)
   components:
+    - name: routing
+      executable: saviour-routing
+      args: [node, --id, $(robot), --team, $(team), --air-domain, $(arg air_domain),
+             --air-loss, $(arg air_loss), --seed, $(arg seed), --use-sim-time]
+      domain: $(eval $(arg domain_base) + $(index))
+      wait_for: [{topic: /clock}]
+      respawn: true
     - name: slam
       executable: saviour-slam
       args: [node, --robot, $(robot), --use-sim-time, --initial-pose,
@@ -50,7 +67,8 @@ robot_template:
       respawn: true
     - name: navigation
       executable: saviour-navigation
-      args: [node, --robot, $(robot), --use-sim-time, --mode, $(arg navigation_mode)]
+      args: [node, --robot, $(robot), --team, $(team), --use-sim-time, --mode,
+             $(arg navigation_mode)]
       domain: $(eval $(arg domain_base) + $(index))
       wait_for: [{topic: /$(robot)/pose}]
       respawn: true

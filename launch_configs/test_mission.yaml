@@ -2,6 +2,7 @@
 # time, one simulated minute.
 arguments:
   domain_base: 90
+  air_domain: "$(eval $(arg domain_base) + 9)"
   robot_dds: fastdds
   duration: 60
 components:
@@ -12,6 +13,7 @@ components:
       start_robot1: "2 4 0"
       start_robot2: "2 6 0"
       domain_base: $(arg domain_base)
+      air_domain: $(arg air_domain)
       robot_dds: $(arg robot_dds)
       real_time_factor: 2
       duration: $(arg duration)

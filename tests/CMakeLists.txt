@@ -128,3 +128,13 @@ add_dependencies(mission_launch_test saviour-launch saviour-sim saviour-slam sav
 saviour_test(routing_process_test SRCS routing/routing_process_test.cc
   DEPS saviour_test_support saviour_dds TIMEOUT 400)
 add_dependencies(routing_process_test saviour saviour-sim saviour-routing)
+# The radio's QoS stress run; CI runs the 20 % loss case, docs/PERFORMANCE.md has the sweep.
+saviour_executable(routing_stress SRCS routing/routing_stress_main.cc
+  DEPS saviour_test_support saviour_dds CLI11::CLI11)
+set_target_properties(routing_stress PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_compile_definitions(routing_stress PRIVATE SAVIOUR_BIN_DIR="${CMAKE_BINARY_DIR}/bin"
+                           SAVIOUR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+add_dependencies(routing_stress saviour saviour-sim saviour-routing)
+add_test(NAME RoutingStressTest.TwentyPercentAirLoss
+         COMMAND routing_stress --loss 0.2 --seconds 30 --base 71 --air 74)
+set_tests_properties(RoutingStressTest.TwentyPercentAirLoss PROPERTIES TIMEOUT 300)

@@ -1,9 +1,9 @@
 // The mission as users start it: `saviour launch launch_configs/test_mission.yaml` — the
-// simulator and, per robot, SLAM, victim detection and exploring navigation, every component
-// its own process.
+// simulator, the station's routing and, per robot, routing, SLAM, victim detection and
+// exploring navigation, every component its own process.
 // Two robots explore the test room for a simulated minute at twice real time: nothing may
-// collide, they must sweep most of the room, and every component must stop cleanly. Domains
-// 127-129.
+// collide, they must sweep most of the room, what they report must reach the station over the
+// emulated radio, and every component must stop cleanly. Domains 127-129, air 163.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -35,11 +35,13 @@ TEST(MissionLaunchTest, TwoRobotsExploreTheTestRoomWithoutCollision) {
   fs::remove_all(run_dir);
   Subprocess launch({std::string(SAVIOUR_BIN_DIR) + "/saviour", "launch",
                      std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/test_mission.yaml",
-                     "domain_base:=127", "duration:=60", "--run-dir", run_dir.string()});
+                     "domain_base:=127", "air_domain:=163", "duration:=60", "--run-dir",
+                     run_dir.string()});
   ASSERT_EQ(launch.Wait(240s), 0) << launch.out() << launch.err();
   EXPECT_THAT(launch.out(), HasSubstr("required component sim exited with code 0"));
   for (const char* component :
-       {"robot1/slam", "robot1/navigation", "robot2/slam", "robot2/navigation"}) {
+       {"station_routing", "robot1/routing", "robot1/slam", "robot1/navigation", "robot2/routing",
+        "robot2/slam", "robot2/navigation"}) {
     EXPECT_THAT(launch.out(), HasSubstr(std::string(component) + " exited with code 0"));
   }
   // The simulator's last word: "explored A m^2; collisions robot1 N robot2 M".
@@ -61,6 +63,14 @@ TEST(MissionLaunchTest, TwoRobotsExploreTheTestRoomWithoutCollision) {
     EXPECT_THAT(log, HasSubstr("bad inputs 0")) << log;
     EXPECT_THAT(log, ::testing::Not(HasSubstr("poses 0,"))) << log;
   }
+  // The station heard both robots over the air (poses, status, segments), and nothing arrived
+  // that the forwarding plan does not deliver there.
+  const std::string station = ReadFile(run_dir / "station_routing.log");
+  std::smatch routed;
+  ASSERT_TRUE(std::regex_search(station, routed, std::regex(R"(published (\d+), refused (\d+))")))
+      << station;
+  EXPECT_GT(std::stoi(routed[1]), 100) << station;
+  EXPECT_EQ(routed[2], "0") << station;
   fs::remove_all(run_dir);
 }
 

@@ -35,6 +35,7 @@ struct Scope {
   OutputMode output = OutputMode::kBoth;
   std::optional<std::string> robot;
   std::optional<int> index;
+  std::optional<std::string> team;  // the file's robot ids, comma separated ($(team))
   int include_depth = 0;
 };
 
@@ -79,6 +80,15 @@ class Loader {
       return status;
     }
     if (top_level) description_.arguments = scope.arguments;
+    if (root["robots"]) {  // known before any component, so $(team) works everywhere
+      Result<long long> count = Integer(root["robots"], scope, "robots", 0, 64);
+      if (!count.ok()) return count.status();
+      std::string team;
+      for (long long k = 1; k <= count.value(); ++k) {
+        team += (k > 1 ? "," : "") + std::string("robot") + std::to_string(k);
+      }
+      scope.team = team;
+    }
     if (root["hosts"] && (status = ReadHosts(root["hosts"], scope)).ok() == false) return status;
     if (root["discovery"] && !(status = ReadDiscovery(root["discovery"], scope)).ok()) {
       return status;
@@ -544,6 +554,7 @@ class Loader {
     context.dir = scope.dir;
     context.robot = scope.robot;
     context.index = scope.index;
+    context.team = scope.team;
     Result<std::string> text = Substitute(node.Scalar(), context);
     if (!text.ok()) return Error(node, scope, text.status().message());
     return text;

@@ -117,7 +117,7 @@ TEST_F(LaunchFileTest, RobotTemplateRepeatsWithIndexAndNamespace) {
 arguments: {robots: 3, base: 30}
 hosts: {station: {address: 10.0.0.1}, robot1: {}, robot2: {}, robot3: {}}
 components:
-  - {name: sim, executable: /bin/true, host: station}
+  - {name: sim, executable: /bin/true, host: station, args: [--team, $(team)]}
 robots: $(arg robots)
 robot_template:
   host: $(robot)
@@ -145,6 +145,9 @@ robot_template:
   EXPECT_EQ(probe3->namespace_, "/robot3/tools");
   EXPECT_EQ(probe3->host, "robot3");
   EXPECT_EQ(Find(description.value(), "sim")->host, "station");
+  // $(team) lists the robots everywhere in the file, before the template too.
+  EXPECT_THAT(Find(description.value(), "sim")->arguments,
+              ElementsAre("--team", "robot1,robot2,robot3"));
 }
 
 TEST_F(LaunchFileTest, IncludesPassArgumentsAndKeepTheirOwnDirectory) {

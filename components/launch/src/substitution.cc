@@ -136,6 +136,11 @@ Result<std::string> Expand(const std::string& body, const SubstitutionContext& c
     }
     return kind == "robot" ? *context.robot : std::to_string(*context.index);
   }
+  if (kind == "team") {
+    if (words.size() != 1) return Status::Error(whole + ": $(team) takes no argument");
+    if (!context.team) return Status::Error(whole + ": the file has no 'robots: N'");
+    return *context.team;
+  }
   if (kind == "word") {
     char* end = nullptr;
     const long n = words.size() >= 2 ? std::strtol(words[1].c_str(), &end, 10) : 0;
@@ -153,7 +158,7 @@ Result<std::string> Expand(const std::string& body, const SubstitutionContext& c
     return std::to_string(value.value());
   }
   return Status::Error(whole + ": unknown substitution '" + kind +
-                       "' (known: arg, env, dir, robot, index, word, eval)");
+                       "' (known: arg, env, dir, robot, index, team, word, eval)");
 }
 
 }  // namespace

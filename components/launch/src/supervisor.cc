@@ -198,6 +198,7 @@ std::vector<std::string> Supervisor::Impl::Environment(const Process& process) c
   if (!spec.qos_file.empty()) variables["SAVIOUR_QOS_FILE"] = spec.qos_file;
   if (spec.domain) variables["SAVIOUR_DOMAIN_ID"] = std::to_string(*spec.domain);
   if (!spec.namespace_.empty()) variables["SAVIOUR_NAMESPACE"] = spec.namespace_;
+  variables["SAVIOUR_RUN_DIR"] = options_.run_dir;
   if (!options_.line_buffering_library.empty()) {
     std::string& preload = variables["LD_PRELOAD"];
     preload = preload.empty() ? options_.line_buffering_library

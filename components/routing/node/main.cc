@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <sstream>
 
@@ -45,7 +46,13 @@ int RunNode(const Flags& flags, const std::vector<std::string>& extras) {
     if (!id.empty()) options.team.push_back(id);
   }
   options.rules_file = flags.rules;
+  // Under `saviour launch`, the run's folder keeps the journal unless told otherwise.
   options.state_dir = flags.state_dir;
+  if (options.state_dir.empty()) {
+    if (const char* run_dir = std::getenv("SAVIOUR_RUN_DIR")) {
+      options.state_dir = std::string(run_dir) + "/routing";
+    }
+  }
   options.router.self_id = flags.id;
   options.router.seed = flags.seed;
   options.router.air_loss = flags.air_loss;
@@ -87,7 +94,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 232));
   node->add_option("--rules", flags.rules, "Forwarding rules (launch_configs/routing.yaml)");
   node->add_option("--state-dir", flags.state_dir,
-                   "Keeps unacknowledged must-deliver frames here across restarts");
+                   "Keeps unacknowledged must-deliver frames here across restarts "
+                   "(default: $SAVIOUR_RUN_DIR/routing, else in memory only)");
   node->add_option("--seed", flags.seed, "Seed of the emulated radio's losses");
   node->add_option("--air-loss", flags.air_loss, "Extra loss per hop on the air, 0..1")
       ->check(CLI::Range(0.0, 0.99));
