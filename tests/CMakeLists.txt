@@ -138,3 +138,8 @@ add_dependencies(routing_stress saviour saviour-sim saviour-routing)
 add_test(NAME RoutingStressTest.TwentyPercentAirLoss
          COMMAND routing_stress --loss 0.2 --seconds 30 --base 71 --air 74)
 set_tests_properties(RoutingStressTest.TwentyPercentAirLoss PROPERTIES TIMEOUT 300)
+saviour_executable(routing_probe SRCS routing/routing_probe_main.cc DEPS saviour_dds CLI11::CLI11)
+set_target_properties(routing_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+saviour_test(routing_hosts_test SRCS routing/routing_hosts_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 600)
+add_dependencies(routing_hosts_test saviour saviour-sim saviour-routing saviour-launch routing_probe)

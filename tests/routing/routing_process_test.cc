@@ -46,6 +46,11 @@ struct StationView {
   int victim_samples = 0;
   double robot1_x = NAN;
   int collisions = 0;
+  // Sim times (s) of the radio's truth and of robot2's routing table: when the path to the
+  // station went and came back (signal matrix), and when robot2's table followed.
+  bool path_up = true, route_up = true, repair_pending = false;
+  double path_changed_s = NAN;
+  std::vector<double> repair_s;
 
   size_t segment_count() {
     std::lock_guard<std::mutex> lock(mutex);
@@ -90,6 +95,7 @@ class RelayScenario : public ::testing::Test {
     robot1_ = MakeNode("robot1_driver", kBase + 1);
     robot2_ = MakeNode("robot2_producer", kBase + 2);
     ASSERT_TRUE(station_ && robot1_ && robot2_);
+    station_->executor().Add(*robot2_);  // before subscribing: one thread runs both
     keep_.push_back(station_
                         ->CreateSubscription<saviour_msgs::msg::MapSegment>(
                             "/robot2/map_segments", "segments",
@@ -120,6 +126,19 @@ class RelayScenario : public ::testing::Test {
                   }
                 })
             .value());
+    keep_.push_back(station_
+                        ->CreateSubscription<saviour_msgs::msg::SignalMatrix>(
+                            "/sim/signal_matrix", "state",
+                            [this](const saviour_msgs::msg::SignalMatrix& m,
+                                   const dds::SampleInfo&) { OnMatrix(m); })
+                        .value());
+    keep_.push_back(robot2_
+                        ->CreateSubscription<saviour_msgs::msg::RouteTable>(
+                            "/robot2/routes", "state",
+                            [this](const saviour_msgs::msg::RouteTable& m, const dds::SampleInfo&) {
+                              OnRoutes(m);
+                            })
+                        .value());
     segments_ =
         robot2_->CreatePublisher<saviour_msgs::msg::MapSegment>("/robot2/map_segments", "segments")
             .value();
@@ -137,6 +156,44 @@ class RelayScenario : public ::testing::Test {
     if (spinner_.joinable()) spinner_.join();
     std::error_code ec;
     std::filesystem::remove_all(state_dir_, ec);
+  }
+
+  static double Seconds(const builtin_interfaces::msg::Time& t) {
+    return t.sec() + t.nanosec() * 1e-9;
+  }
+
+  // The true path from robot2 to the station exists while robot2 -> robot1 -> station or the
+  // direct link (which flickers at the edge of the range) deliver more than routing's 5 %.
+  void OnMatrix(const saviour_msgs::msg::SignalMatrix& m) {
+    const auto& ids = m.node_ids();
+    if (m.delivery_ratio().size() != ids.size() * ids.size()) return;
+    auto link = [&](const std::string& a, const std::string& b) {
+      size_t i = 0, j = 0;
+      for (size_t k = 0; k < ids.size(); ++k) {
+        if (ids[k] == a) i = k;
+        if (ids[k] == b) j = k;
+      }
+      return m.delivery_ratio()[i * ids.size() + j] > 0.05f;
+    };
+    const bool up =
+        (link("robot1", "station") && link("robot2", "robot1")) || link("robot2", "station");
+    std::lock_guard<std::mutex> lock(view_.mutex);
+    if (up != view_.path_up) {
+      view_.path_up = up;
+      view_.path_changed_s = Seconds(m.header().stamp());
+      view_.repair_pending = view_.route_up != up;
+    }
+  }
+
+  void OnRoutes(const saviour_msgs::msg::RouteTable& m) {
+    bool up = false;
+    for (const auto& r : m.routes()) up = up || r.destination() == "station";
+    std::lock_guard<std::mutex> lock(view_.mutex);
+    view_.route_up = up;
+    if (view_.repair_pending && up == view_.path_up) {
+      view_.repair_pending = false;
+      view_.repair_s.push_back(Seconds(m.header().stamp()) - view_.path_changed_s);
+    }
   }
 
   // Publishes `count` segments and one victim report per 25 segments from robot2, at 10 Hz.
@@ -236,6 +293,13 @@ TEST_F(RelayScenario, FarRobotReportsThroughTheRelayAndLosesNothingWhileCutOff) 
     EXPECT_EQ(*view_.segments.rbegin(), 100u);
     EXPECT_EQ(view_.victim_samples, 4) << "a victim report was delivered twice";
     EXPECT_EQ(view_.collisions, 0);
+    // robot2's table followed the radio when the path went and when it came back, well within
+    // the time link state would take to age out (5 s).
+    ASSERT_GE(view_.repair_s.size(), 2u);
+    for (double s : view_.repair_s) {
+      std::printf("route followed the radio after %.2f s (sim time)\n", s);
+      EXPECT_LT(s, 4.0);
+    }
   }
   // The relay really relayed, and the station's routing exits cleanly with its summary.
   for (auto* p : {station_routing_.get(), robot1_routing_.get(), robot2_routing_.get()}) {

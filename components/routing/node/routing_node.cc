@@ -170,10 +170,19 @@ void RoutingNode::Tick() {
 }
 
 void RoutingNode::Flush() {
+  // The table goes out when it changes, at most every 0.2 s (a flapping link must not flood).
+  const int64_t now_ns = node_->NowNs();
+  if (now_ns - last_routes_ns_ >= 200'000'000 && router_->TakeRoutesChanged()) {
+    last_routes_ns_ = now_ns;
+    if (Status s =
+            routes_pub_->Publish(ToRouteTable(options_.router.self_id, now_ns, router_->routes()));
+        !s.ok()) {
+      Warn("routes: " + s.message());
+    }
+  }
   for (const Frame& f : router_->TakeTransmissions()) {
     if (Status s = air_pub_->Publish(ToMessage(f)); !s.ok()) Warn("air: " + s.message());
   }
-  const int64_t now = node_->NowNs();
   for (Delivery& d : router_->TakeDeliveries()) {
     auto it = inbound_.find(d.topic);
     if (it == inbound_.end() || it->second.rule.type != d.type) {
@@ -184,7 +193,7 @@ void RoutingNode::Flush() {
     }
     // A lifespan does not survive re-publishing: stale latest-only samples end here.
     const ForwardRule& rule = it->second.rule;
-    if (rule.max_age_s > 0 && now - d.stamp_ns > static_cast<int64_t>(rule.max_age_s * 1e9)) {
+    if (rule.max_age_s > 0 && now_ns - d.stamp_ns > static_cast<int64_t>(rule.max_age_s * 1e9)) {
       continue;
     }
     dds::SerializedSample sample;

@@ -70,6 +70,7 @@ class RoutingNode {
   uint64_t refused_ = 0;     // heard for a topic the plan does not deliver here
   uint64_t bad_frames_ = 0;  // malformed frames or matrices
   uint64_t published_ = 0;
+  int64_t last_routes_ns_ = -1'000'000'000;
 };
 
 }  // namespace saviour::routing
