@@ -7,7 +7,7 @@
 // missed: every victim report and order delivered, >= 99 % of the segments after repair.
 //
 //   routing_stress [--loss 0.2] [--bandwidth 200000] [--no-relay] [--seconds 40]
-//                  [--base 71] [--air 74]
+//                  [--base 71] [--air 74] [--robot-dds cyclonedds]
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -82,12 +82,14 @@ int main(int argc, char** argv) {
   double loss = 0.2, bandwidth = 200e3, seconds = 40;
   bool no_relay = false;
   int base = 71, air = 74;
+  std::string robot_dds;
   app.add_option("--loss", loss, "Extra loss per radio hop, 0..0.99");
   app.add_option("--bandwidth", bandwidth, "Per-link cap, bytes/s (0: none)");
   app.add_flag("--no-relay", no_relay, "Routing nodes do not forward");
   app.add_option("--seconds", seconds, "How long robot2 produces traffic");
   app.add_option("--base", base, "Simulator domain base (station; robots base+1, base+2)");
   app.add_option("--air", air, "Air domain");
+  app.add_option("--robot-dds", robot_dds, "DDS vendor of the robots' routing (mixed fleets)");
   CLI11_PARSE(app, argc, argv);
 
   Subprocess sim({kSaviour, "sim", "run", "--world", kWorld, "--robots", "2", "--domain-base",
@@ -113,6 +115,10 @@ int main(int argc, char** argv) {
                                      "--bandwidth",
                                      std::to_string(bandwidth)};
     if (no_relay) args.push_back("--no-relay");
+    if (k > 0 && !robot_dds.empty()) {
+      args.push_back("--dds");
+      args.push_back(robot_dds);
+    }
     routing.push_back(std::make_unique<Subprocess>(args));
   }
   if (!sim.WaitForOutput("domains:", 60s)) {
@@ -240,15 +246,19 @@ int main(int argc, char** argv) {
 
   // Overhead from the nodes' own accounting.
   uint64_t data_bytes = 0, control_bytes = 0;
+  bool clean_exit = true;
   for (auto& r : routing) {
     r->Signal(SIGINT);
-    r->Wait(30s);
+    const int code = r->Wait(30s);
+    if (code != 0)
+      std::printf("routing exited with %d: %s%s\n", code, r->out().c_str(), r->err().c_str());
     std::smatch m;
     if (std::regex_search(r->out(), m, std::regex(R"(\((\d+) data bytes, (\d+) control bytes)"))) {
       data_bytes += std::stoull(m[1]);
       control_bytes += std::stoull(m[2]);
     }
-    std::printf("%s", r->out().substr(r->out().find("routing ", 10)).c_str());
+    const size_t summary = r->out().find("\nrouting ");
+    if (summary != std::string::npos) std::printf("%s", r->out().substr(summary + 1).c_str());
   }
   sim.Signal(SIGINT);
   sim.Wait(30s);
@@ -257,7 +267,7 @@ int main(int argc, char** argv) {
     return produced == 0 ? 0.0 : 100.0 * static_cast<double>(a.latency_ms.size()) / produced;
   };
   std::printf(
-      "loss %.0f %%, bandwidth %.0f B/s, relaying %s, %.0f s\n"
+      "loss %.0f %%, bandwidth %.0f B/s, relaying %s, %.0f s, robots on %s\n"
       "  class         stream     delivered          p50 ms   p90 ms\n"
       "  must_deliver  victims    %4zu/%-4d %6.1f %%  %7.1f  %7.1f\n"
       "  must_deliver  commands   %4zu/%-4d %6.1f %%  %7.1f  %7.1f\n"
@@ -265,7 +275,8 @@ int main(int argc, char** argv) {
       "  latest_only   poses      %4zu/%-4d %6.1f %%  %7.1f  %7.1f  (sent at 2 Hz of 10)\n"
       "  latest_only   images     %4zu/%-4d %6.1f %%  %7.1f  %7.1f\n"
       "  overhead %.2f %% (%llu control of %llu bytes on the air)\n",
-      100 * loss, bandwidth, no_relay ? "off" : "on", seconds, victims.latency_ms.size(),
+      100 * loss, bandwidth, no_relay ? "off" : "on", seconds,
+      robot_dds.empty() ? "the default vendor" : robot_dds.c_str(), victims.latency_ms.size(),
       produced_victims, ratio(victims, produced_victims), victims.Percentile(0.5),
       victims.Percentile(0.9), commands.latency_ms.size(), produced_commands,
       ratio(commands, produced_commands), commands.Percentile(0.5), commands.Percentile(0.9),
@@ -282,5 +293,5 @@ int main(int argc, char** argv) {
                      ratio(commands, produced_commands) == 100 &&
                      ratio(segments, produced_segments) >= 99;
   std::printf("goals (all victims and orders, >= 99 %% segments): %s\n", goals ? "met" : "MISSED");
-  return goals ? 0 : 1;
+  return goals && clean_exit ? 0 : 1;
 }

@@ -22,6 +22,17 @@ Result<std::unique_ptr<RoutingNode>> RoutingNode::Create(RoutingNodeOptions opti
   return node;
 }
 
+RoutingNode::~RoutingNode() {
+  // Endpoints before their participants, and the air node off the executor it shares.
+  timers_.clear();
+  subscriptions_.clear();
+  inbound_.clear();
+  air_pub_.reset();
+  links_pubs_.clear();
+  routes_pub_.reset();
+  if (node_ && air_) node_->executor().Remove(*air_);
+}
+
 Status RoutingNode::Init() {
   const std::string& self = options_.router.self_id;
   auto plan = LoadForwardingPlan(options_.rules_file, self, options_.team);

@@ -33,6 +33,9 @@ struct RoutingNodeOptions {
 class RoutingNode {
  public:
   static Result<std::unique_ptr<RoutingNode>> Create(RoutingNodeOptions options);
+  ~RoutingNode();
+  RoutingNode(const RoutingNode&) = delete;
+  RoutingNode& operator=(const RoutingNode&) = delete;
 
   dds::Node& node() { return *node_; }
   const Router& router() const { return *router_; }
@@ -53,9 +56,9 @@ class RoutingNode {
   RoutingNodeOptions options_;
   ForwardingPlan plan_;
   std::unique_ptr<Router> router_;
+  std::deque<dds::TypeSupport> types_;  // serialised supports; outlive both participants
   std::unique_ptr<dds::Node> node_;
-  std::unique_ptr<dds::Node> air_;
-  std::deque<dds::TypeSupport> types_;  // serialised supports; outlive the endpoints
+  std::unique_ptr<dds::Node> air_;  // runs on node_'s executor; destroyed first
   std::vector<std::shared_ptr<void>> subscriptions_;
   struct Inbound {
     ForwardRule rule;
