@@ -1,5 +1,6 @@
 // The relay scenario across three machines: network namespaces on a virtual switch with 10 %
-// of incoming UDP dropped on every host by nftables, DDS over UDP only. The station host runs
+// of incoming UDP dropped on every host by nftables and its sending capped at 4 Mbit/s by a
+// tbf queue, DDS over UDP only. The station host runs
 // the simulator and the station's routing, each robot host its routing
 // (tests/data/launch/relay_three_hosts.yaml, started once per host with `saviour launch
 // --host`). robot2 reports through robot1; robot1 drives out of range and back; the station
@@ -106,6 +107,7 @@ TEST_F(RelayAcrossHosts, FarRobotReportsThroughTheRelayOverLossyLinks) {
   if (!network_.ok()) GTEST_SKIP() << network_.error();
   for (const char* host : {"station", "robot1", "robot2"}) {
     ASSERT_TRUE(network_.SetIncomingLoss(host, 10));
+    ASSERT_TRUE(network_.SetOutgoingBandwidth(host, 4000)) << network_.error();
   }
   std::vector<std::unique_ptr<Subprocess>> launches;
   for (const std::string host : {"station", "robot1", "robot2"}) {

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <stdexcept>
@@ -83,6 +84,14 @@ bool VirtualNetwork::AddRule(const std::string& host, const std::string& rule) {
 bool VirtualNetwork::SetIncomingLoss(const std::string& host, int percent) {
   return AddRule(host, "iifname eth0 meta l4proto udp numgen random mod 100 '<' " +
                            std::to_string(percent) + " counter drop");
+}
+
+bool VirtualNetwork::SetOutgoingBandwidth(const std::string& host, int kbit_per_s) {
+  // Burst of about 10 ms at the rate (at least a jumbo frame); 200 ms of queue before drops.
+  const int burst_bytes = std::max(9000, kbit_per_s * 1000 / 8 / 100);
+  return Run("ip netns exec " + Namespace(host) + " tc qdisc replace dev eth0 root tbf rate " +
+             std::to_string(kbit_per_s) + "kbit burst " + std::to_string(burst_bytes) +
+             " latency 200ms");
 }
 
 bool VirtualNetwork::BlockMulticast(const std::string& host) {

@@ -30,6 +30,8 @@ class VirtualNetwork {
 
   // Drops `percent` % of the UDP packets `host` receives (nftables), e.g. a lossy radio.
   bool SetIncomingLoss(const std::string& host, int percent);
+  // Caps what `host` sends to `kbit_per_s` (a tbf queue on its eth0), e.g. a slow radio.
+  bool SetOutgoingBandwidth(const std::string& host, int kbit_per_s);
   // Drops every multicast packet `host` receives: discovery must then be unicast.
   bool BlockMulticast(const std::string& host);
   // Packets dropped by the rules above on `host` so far.
