@@ -22,6 +22,7 @@ arguments:
   duration: {default: 0, description: "simulated seconds, then the mission ends (0 = until Ctrl-C)"}
   seed: 1
   navigation_mode: {default: explore, description: "explore (autonomous from the start) or idle"}
+  record: {default: "true", description: "record the station's and every robot's domain to <run folder>/mission.mcap"}
 
 components:
   - name: sim
@@ -31,6 +32,14 @@ components:
            --seed, $(arg seed)]
     dds: $(arg station_dds)
     required: true
+  # Everything but raw camera frames (the 1 Hz JPEGs are kept), replayable with saviour bag play.
+  - name: recorder
+    executable: saviour-bag
+    args: [record, -o, $(run_dir)/mission.mcap, --domain-range, $(arg domain_base),
+           "$(eval $(arg domain_base) + $(arg robots))", --all, --exclude, ".*/camera/image$",
+           --quiet]
+    dds: $(arg station_dds)
+    enabled: $(arg record)
   - name: station_routing
     executable: saviour-routing
     args: [node, --id, station, --team, $(team), --air-domain, $(arg air_domain),

@@ -71,6 +71,14 @@ TEST(MissionLaunchTest, TwoRobotsExploreTheTestRoomWithoutCollision) {
       << station;
   EXPECT_GT(std::stoi(routed[1]), 100) << station;
   EXPECT_EQ(routed[2], "0") << station;
+  // Everything was recorded (mission.yaml's default) into a file that reads back.
+  auto info = saviour::testing::RunProcess({std::string(SAVIOUR_BIN_DIR) + "/saviour", "bag",
+                                            "info", (run_dir / "mission.mcap").string()},
+                                           60s);
+  EXPECT_EQ(info.exit_code, 0) << info.out << info.err;
+  for (const char* topic : {"/robot1/scan", "/robot2/map_segments", "/robot1/pose", "/clock"}) {
+    EXPECT_THAT(info.out, HasSubstr(topic)) << info.out;
+  }
   fs::remove_all(run_dir);
 }
 

@@ -209,6 +209,11 @@ int main(int argc, char** argv) {
   rec->add_option("--domain", record.domains, "DDS domain to record (repeat for more)")
       ->check(CLI::Range(0, 232))
       ->allow_extra_args(false);
+  std::vector<int> domain_range;
+  rec->add_option("--domain-range", domain_range,
+                  "FIRST LAST: every domain from FIRST to LAST (a mission's station and robots)")
+      ->expected(2)
+      ->check(CLI::Range(0, 232));
   rec->add_option("topics", record.topics, "topics to record (default: all)");
   rec->add_flag("-a,--all", record.all, "record every topic");
   rec->add_option("-e,--regex", record.regex, "record topics matching this regular expression");
@@ -272,6 +277,14 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   if (*rec) {
+    if (domain_range.size() == 2) {
+      if (domain_range[0] > domain_range[1]) {
+        std::cerr << "saviour bag record: --domain-range " << domain_range[0] << " "
+                  << domain_range[1] << ": FIRST is after LAST\n";
+        return 2;
+      }
+      for (int d = domain_range[0]; d <= domain_range[1]; ++d) record.domains.push_back(d);
+    }
     if (record.domains.empty()) record.domains = {0};
     record.backend = dds;
     record.writer = WriterFrom(compression, chunk_kib, level);

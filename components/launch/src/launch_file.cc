@@ -363,8 +363,13 @@ class Loader {
     Status status = CheckKeys(node, scope,
                               {"name", "executable", "args", "namespace", "domain", "parameters",
                                "env", "dds", "qos_file", "output", "required", "respawn",
-                               "respawn_delay", "respawn_max", "host", "wait_for"});
+                               "respawn_delay", "respawn_max", "host", "wait_for", "enabled"});
     if (!status.ok()) return status;
+    if (node["enabled"]) {  // e.g. enabled: $(arg record): false leaves the component out
+      Result<bool> enabled = Bool(node["enabled"], scope, "enabled");
+      if (!enabled.ok()) return enabled.status();
+      if (!enabled.value()) return Status();
+    }
     ComponentSpec component;
     component.location = Location(node, scope);
     component.environment = scope.environment;
@@ -555,6 +560,7 @@ class Loader {
     context.robot = scope.robot;
     context.index = scope.index;
     context.team = scope.team;
+    context.run_dir = options_.run_dir;
     Result<std::string> text = Substitute(node.Scalar(), context);
     if (!text.ok()) return Error(node, scope, text.status().message());
     return text;

@@ -150,6 +150,28 @@ robot_template:
               ElementsAre("--team", "robot1,robot2,robot3"));
 }
 
+TEST_F(LaunchFileTest, EnabledLeavesComponentsOutAndRunDirNamesTheRunsFolder) {
+  const std::string text = R"yaml(
+arguments: {record: "true"}
+components:
+  - {name: recorder, executable: /bin/true, enabled: $(arg record), args: [-o, $(run_dir)/m.mcap]}
+  - {name: sim, executable: /bin/true}
+)yaml";
+  LoadOptions options;
+  options.run_dir = "/tmp/run7";
+  auto on = LoadLaunchFile(Write("rec.yaml", text), options);
+  ASSERT_TRUE(on.ok()) << on.status().message();
+  ASSERT_EQ(on->components.size(), 2u);
+  EXPECT_THAT(on->components[0].arguments, ElementsAre("-o", "/tmp/run7/m.mcap"));
+  options.arguments = {{"record", "false"}};
+  auto off = LoadLaunchFile(Write("rec.yaml", text), options);
+  ASSERT_TRUE(off.ok()) << off.status().message();
+  ASSERT_EQ(off->components.size(), 1u);
+  EXPECT_EQ(off->components[0].name, "sim");
+  // Without a run folder (e.g. a library user), $(run_dir) is an error, not an empty path.
+  EXPECT_NE(ErrorOf(text).find("no run folder"), std::string::npos);
+}
+
 TEST_F(LaunchFileTest, IncludesPassArgumentsAndKeepTheirOwnDirectory) {
   fs::create_directories(dir_ / "parts");
   Write("parts/station.yaml", R"yaml(

@@ -136,6 +136,11 @@ Result<std::string> Expand(const std::string& body, const SubstitutionContext& c
     }
     return kind == "robot" ? *context.robot : std::to_string(*context.index);
   }
+  if (kind == "run_dir") {
+    if (words.size() != 1) return Status::Error(whole + ": $(run_dir) takes no argument");
+    if (context.run_dir.empty()) return Status::Error(whole + ": no run folder (not launching)");
+    return context.run_dir;
+  }
   if (kind == "team") {
     if (words.size() != 1) return Status::Error(whole + ": $(team) takes no argument");
     if (!context.team) return Status::Error(whole + ": the file has no 'robots: N'");
@@ -158,7 +163,7 @@ Result<std::string> Expand(const std::string& body, const SubstitutionContext& c
     return std::to_string(value.value());
   }
   return Status::Error(whole + ": unknown substitution '" + kind +
-                       "' (known: arg, env, dir, robot, index, team, word, eval)");
+                       "' (known: arg, env, dir, robot, index, team, run_dir, word, eval)");
 }
 
 }  // namespace

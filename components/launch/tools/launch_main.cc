@@ -84,9 +84,12 @@ int main(int argc, char** argv) {
     std::cerr << "saviour launch: " << arguments.status().message() << "\n";
     return 2;
   }
+  if (run_dir.empty()) run_dir = DefaultRunDir(file, host);
+  run_dir = fs::absolute(run_dir).string();
   saviour::launch::LoadOptions options;
   options.arguments = arguments.value();
   options.executable_dirs = {SelfDirectory()};
+  options.run_dir = run_dir;
   auto description = saviour::launch::LoadLaunchFile(file, options);
   if (!description.ok()) {
     std::cerr << "saviour launch: " << description.status().message() << "\n";
@@ -105,14 +108,12 @@ int main(int argc, char** argv) {
     return 0;
   }
 
-  if (run_dir.empty()) run_dir = DefaultRunDir(file, host);
   std::error_code error;
   fs::create_directories(run_dir, error);
   if (error) {
     std::cerr << "saviour launch: cannot create " << run_dir << ": " << error.message() << "\n";
     return 1;
   }
-  run_dir = fs::absolute(run_dir).string();
 
   auto watcher = std::make_unique<saviour::launch::DdsTopicWatcher>();
   saviour::launch::SupervisorOptions supervisor_options;

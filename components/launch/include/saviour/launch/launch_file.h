@@ -21,6 +21,8 @@ struct LoadOptions {
   std::vector<std::string> executable_dirs;
   // Skip the check that executables exist (unit tests of the format).
   bool check_executables = true;
+  // The run's folder, for $(run_dir) ("" leaves $(run_dir) an error).
+  std::string run_dir;
 };
 
 Result<LaunchDescription> LoadLaunchFile(const std::string& path, const LoadOptions& options);

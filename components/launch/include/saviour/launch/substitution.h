@@ -29,6 +29,7 @@ struct SubstitutionContext {
   std::optional<std::string> robot;  // set inside the robot template
   std::optional<int> index;
   std::optional<std::string> team;  // "robot1,robot2,..." of the file's `robots: N`
+  std::string run_dir;              // the run's folder ($(run_dir)); "" when not launching
   // Environment lookup; defaults to getenv. Tests replace it.
   std::function<std::optional<std::string>(const std::string&)> getenv;
 };
