@@ -318,8 +318,6 @@ TEST_P(ThreeHostLaunchTest, RobotsOnTheirOwnHostsDriveTheSimulatorOnTheStation) 
   for (auto& launch : launches) EXPECT_EQ(launch->Wait(60s), 0) << launch->out();
   if (discovery == "server") {
     EXPECT_THAT(launches[0]->out(), HasSubstr("started discovery_server"));
-  } else if (discovery != "multicast") {
-    EXPECT_GT(network.Dropped("station"), 0) << "multicast was never even tried";
   }
 }
 

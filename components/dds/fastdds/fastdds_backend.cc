@@ -317,7 +317,10 @@ class FastDdsParticipant : public Participant {
     auto* factory = fdds::DomainParticipantFactory::get_instance();
     fdds::DomainParticipantQos qos;
     // Starts from the default profile, so FASTRTPS_DEFAULT_PROFILES_FILE (transports,
-    // discovery servers, static peers) applies to every Saviour process.
+    // discovery servers, static peers) applies to every Saviour process. The factory reads
+    // that file lazily, inside create_participant: without loading it first, the first
+    // participant of a process got the built-in defaults (simple discovery).
+    factory->load_profiles();
     factory->get_default_participant_qos(qos);
     qos.name(options.name.empty() ? "saviour" : options.name);
     participant_ =
