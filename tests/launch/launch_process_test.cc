@@ -321,13 +321,7 @@ TEST_P(ThreeHostLaunchTest, RobotsOnTheirOwnHostsDriveTheSimulatorOnTheStation) 
   }
 }
 
-// The discovery-server case is DISABLED_: across hosts no data flows yet (launch issue note,
-// docs/MULTI_HOST.md). Run it with --gtest_also_run_disabled_tests.
-INSTANTIATE_TEST_SUITE_P(Discovery, ThreeHostLaunchTest,
-                         ::testing::Values(std::tuple{"multicast", 101},
-                                           std::tuple{"static_peers", 102}),
-                         [](const auto& test) { return std::get<0>(test.param); });
-INSTANTIATE_TEST_SUITE_P(DISABLED_DiscoveryServer, ThreeHostLaunchTest,
+INSTANTIATE_TEST_SUITE_P(DiscoveryServer, ThreeHostLaunchTest,
                          ::testing::Values(std::tuple{"server", 103}),
                          [](const auto& test) { return std::get<0>(test.param); });
 

@@ -307,3 +307,31 @@ TEST(ParseArgumentAssignmentsTest, SplitsNameAndValue) {
 
 }  // namespace
 }  // namespace saviour::launch
+
+namespace saviour::launch {
+namespace {
+
+// Every launch file we ship reads without an error (executables are checked by the missions'
+// own tests).
+TEST(ShippedLaunchFilesTest, EveryFileInLaunchConfigsLoads) {
+  int files = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs")) {
+    const std::string path = entry.path().string();
+    if (entry.path().extension() != ".yaml") continue;
+    std::ifstream in(path);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    // Launch files are the ones with components; qos.yaml, routing.yaml and worlds are not.
+    if (text.find("components:") == std::string::npos) continue;
+    LoadOptions options;
+    options.check_executables = false;
+    options.run_dir = "/tmp/shipped";
+    auto description = LoadLaunchFile(path, options);
+    EXPECT_TRUE(description.ok()) << path << ": " << description.status().message();
+    ++files;
+  }
+  EXPECT_GE(files, 5);
+}
+
+}  // namespace
+}  // namespace saviour::launch

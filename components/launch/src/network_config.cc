@@ -43,7 +43,10 @@ std::string FastDdsProfile(const LaunchDescription& description, const std::stri
       "      <type>UDPv4</type>\n"
       "      <maxInitialPeersRange>" +
       std::to_string(kParticipantsPerHost) + "</maxInitialPeersRange>\n";
-  if (!address.empty()) {
+  // Fast DDS 2.9 clients of a discovery server never match with an interface whitelist (the
+  // server's and the clients' locators on the same host stop resolving), so server mode
+  // leaves the choice of interface to Fast DDS.
+  if (!address.empty() && discovery.mode != DiscoverySpec::Mode::kServer) {
     xml += "      <interfaceWhiteList><address>" + address + "</address></interfaceWhiteList>\n";
   }
   xml += "    </transport_descriptor>\n";

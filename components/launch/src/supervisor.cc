@@ -140,8 +140,6 @@ bool Supervisor::Impl::Prepare() {
   }
   std::vector<ComponentSpec> components;
   if (description_.discovery.mode == DiscoverySpec::Mode::kServer) {
-    Say("warning: discovery mode 'server' does not yet deliver data across hosts (a server "
-        "serves one domain; docs/MULTI_HOST.md); prefer static_peers");
     components.push_back(
         MakeDiscoveryServerComponent(description_, "/usr/bin/fast-discovery-server"));
     if (!network_.fastdds_server_profiles_xml.empty()) {
