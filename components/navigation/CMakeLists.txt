@@ -17,3 +17,16 @@ saviour_library(saviour_navigation_node
   PUBLIC_DEPS saviour_navigation saviour_dds)
 saviour_executable(saviour-navigation SRCS node/main.cc DEPS saviour_navigation_node CLI11::CLI11)
 saviour_test(navigation_node_test SRCS node/conversion_test.cc DEPS saviour_navigation_node)
+
+# The exploration benchmark (docs/PERFORMANCE.md): the field against a frontier baseline,
+# in-process on the simulator and SLAM libraries; `saviour navigation-bench`.
+saviour_library(saviour_navigation_bench
+  SRCS bench/exploration_run.cc bench/frontier_explorer.cc
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/bench
+  PUBLIC_DEPS saviour_navigation saviour_simulator saviour_slam)
+saviour_executable(saviour-navigation-bench SRCS bench/navigation_bench_main.cc
+  DEPS saviour_navigation_bench CLI11::CLI11)
+target_compile_definitions(saviour-navigation-bench PRIVATE SAVIOUR_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+saviour_test(navigation_bench_test
+  SRCS bench/frontier_explorer_test.cc bench/exploration_run_test.cc
+  DEPS saviour_navigation_bench TIMEOUT 300)

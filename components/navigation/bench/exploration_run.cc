@@ -1,0 +1,215 @@
+#include "exploration_run.h"
+
+#include <chrono>
+#include <cmath>
+#include <memory>
+#include <optional>
+
+#include "saviour/simulator/segment_index.h"
+#include "saviour/simulator/simulation.h"
+#include "saviour/slam/segment_slam.h"
+
+namespace saviour::navigation {
+namespace {
+
+std::vector<Segment2> AliveSegments(const slam::SegmentMap& map) {
+  std::vector<Segment2> segments;
+  for (const slam::MapSegment& m : map.segments()) {
+    if (m.alive) segments.push_back({m.segment.start, m.segment.end});
+  }
+  return segments;
+}
+
+// Every robot's estimator and explorer, driven from the simulator's callbacks.
+class Team : public simulator::SimulationListener {
+ public:
+  Team(const simulator::Simulation& sim, const ExplorationOptions& options) : sim_(sim) {
+    const int n = sim.robot_count();
+    commands_.resize(n);
+    for (int k = 0; k < n; ++k) {
+      Robot robot;
+      const simulator::Pose2& start = sim.start_pose(k);
+      robot.map_from_odom = slam::Pose2(start.x_m, start.y_m, start.yaw_rad);
+      if (options.pose == PoseSource::kSlam) {
+        robot.slam = std::make_unique<slam::SegmentSlam>(slam::CreateSegmentSlamOptions());
+      }
+      if (options.explorer == Explorer::kField) {
+        robot.navigator = std::make_unique<Navigator>(options.navigator);
+      } else {
+        robot.frontier = std::make_unique<FrontierExplorer>(options.frontier);
+      }
+      robots_.push_back(std::move(robot));
+    }
+  }
+
+  void OnScan(int k, int64_t stamp_ns, const std::vector<float>& ranges) override {
+    Robot& robot = robots_[k];
+    const double t = static_cast<double>(stamp_ns) * 1e-9;
+    const simulator::Laser& laser = sim_.laser();
+    const double angle_min = laser.angle_min_rad(), increment = laser.angle_increment_rad();
+    const double range_max = laser.options().range_max_m;
+    const simulator::Pose2& truth = sim_.truth(k).pose;
+    Pose2 pose;
+    std::optional<slam::ScanResult> slam_result;
+    if (robot.slam) {
+      slam::LaserScan scan;
+      scan.angle_min_rad = angle_min;
+      scan.angle_increment_rad = increment;
+      scan.max_range_m = range_max;
+      scan.ranges_m = ranges;
+      const simulator::Pose2& odom = sim_.odometry(k).pose();
+      slam_result = robot.slam->AddScan(
+          scan, robot.map_from_odom * slam::Pose2(odom.x_m, odom.y_m, odom.yaw_rad), t);
+      pose.position = slam_result->pose.translation();
+      pose.yaw = slam_result->pose.theta;
+      const double error = (pose.position - truth.position()).norm();
+      max_pose_error_ = std::max(max_pose_error_, error);
+      robot.pose_error = error;
+    } else {
+      pose.position = truth.position();
+      pose.yaw = truth.yaw_rad;
+    }
+    if (robot.navigator) {
+      Navigator& navigator = *robot.navigator;
+      if (slam_result) {
+        if (slam_result->loop_closed) {
+          navigator.SetWalls(AliveSegments(robot.slam->map()));
+        } else if (!slam_result->novel_segments.empty()) {
+          std::vector<Segment2> added;
+          for (const slam::Segment& s : slam_result->novel_segments) {
+            added.push_back({s.start, s.end});
+          }
+          navigator.AddWalls(added);
+        }
+      }
+      navigator.SetPose(pose, t);
+      navigator.SetScan(angle_min, increment, ranges, range_max);
+      const NavigationOutput out = navigator.Update(t);
+      commands_[k] = {out.linear_mps, out.angular_rps};
+    } else {
+      const FrontierCommand out =
+          robot.frontier->Update(pose, angle_min, increment, ranges, range_max, t);
+      commands_[k] = {out.linear_mps, out.angular_rps};
+    }
+  }
+
+  const std::vector<simulator::VelocityCommand>& commands() const { return commands_; }
+  double max_pose_error() const { return max_pose_error_; }
+  double final_pose_error() const {
+    double worst = 0;
+    for (const Robot& robot : robots_) worst = std::max(worst, robot.pose_error);
+    return worst;
+  }
+
+ private:
+  struct Robot {
+    slam::Pose2 map_from_odom;
+    std::unique_ptr<slam::SegmentSlam> slam;
+    std::unique_ptr<Navigator> navigator;
+    std::unique_ptr<FrontierExplorer> frontier;
+    double pose_error = 0;
+  };
+  const simulator::Simulation& sim_;
+  std::vector<Robot> robots_;
+  std::vector<simulator::VelocityCommand> commands_;
+  double max_pose_error_ = 0;
+};
+
+}  // namespace
+
+double FreeArea(const simulator::World& world, double cell_m) {
+  if (world.robot_starts.empty() || cell_m <= 0) return 0;
+  simulator::Vec2 lo, hi;
+  world.Bounds(&lo, &hi);
+  const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) / cell_m)) + 1;
+  const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) / cell_m)) + 1;
+  const simulator::SegmentIndex index(world.segments, 1.0);
+  auto centre = [&](int x, int y) -> simulator::Vec2 {
+    return lo + cell_m * simulator::Vec2(x + 0.5, y + 0.5);
+  };
+  const simulator::Vec2 start = world.robot_starts.front().pose.position();
+  const int sx = static_cast<int>(std::floor((start.x() - lo.x()) / cell_m));
+  const int sy = static_cast<int>(std::floor((start.y() - lo.y()) / cell_m));
+  if (sx < 0 || sy < 0 || sx >= width || sy >= height) return 0;
+  std::vector<uint8_t> seen(static_cast<size_t>(width) * height, 0);
+  std::vector<std::pair<int, int>> stack{{sx, sy}};
+  seen[static_cast<size_t>(sy) * width + sx] = 1;
+  int64_t count = 0;
+  const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    stack.pop_back();
+    ++count;
+    for (int k = 0; k < 4; ++k) {
+      const int nx = x + dx[k], ny = y + dy[k];
+      if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
+      uint8_t& s = seen[static_cast<size_t>(ny) * width + nx];
+      if (s) continue;
+      const simulator::Vec2 from = centre(x, y);
+      const simulator::Vec2 direction(dx[k], dy[k]);
+      if (index.CastRay(from, direction, cell_m) < cell_m) continue;  // a wall between
+      s = 1;
+      stack.push_back({nx, ny});
+    }
+  }
+  return static_cast<double>(count) * cell_m * cell_m;
+}
+
+Result<ExplorationResult> RunExploration(simulator::World world,
+                                         const ExplorationOptions& options) {
+  if (options.robots < 1) return Status::Error("robots must be at least 1");
+  if (!(options.duration_s > 0) || !std::isfinite(options.duration_s)) {
+    return Status::Error("duration must be a positive number of seconds");
+  }
+  simulator::SimulationOptions sim_options;
+  sim_options.robots = options.robots;
+  sim_options.seed = options.seed;
+  sim_options.camera_enabled = false;  // the field's coverage uses the laser within the FOV
+  sim_options.radio_enabled = false;
+  ExplorationResult result;
+  result.free_area_m2 = FreeArea(world, sim_options.coverage_cell_m);
+
+  ExplorationOptions run = options;
+  simulator::Vec2 lo, hi;
+  world.Bounds(&lo, &hi);
+  const double margin = 10.0;  // room for a drifting estimate
+  OccupancyGridOptions& grid = run.frontier.grid;
+  grid.origin = Vec2(lo.x() - margin, lo.y() - margin);
+  grid.width = static_cast<int>(std::ceil((hi.x() - lo.x() + 2 * margin) / grid.cell_m));
+  grid.height = static_cast<int>(std::ceil((hi.y() - lo.y() + 2 * margin) / grid.cell_m));
+
+  auto created = simulator::Simulation::Create(std::move(world), sim_options);
+  if (!created.ok()) return created.status();
+  simulator::Simulation& sim = *created.value();
+  Team team(sim, run);
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<double> due = run.sample_times_s;
+  std::sort(due.begin(), due.end());
+  size_t next = 0;
+  const int64_t end_ns = static_cast<int64_t>(std::llround(run.duration_s * 1e9));
+  while (sim.time_ns() < end_ns) {
+    sim.Step(&team);
+    for (int k = 0; k < sim.robot_count(); ++k) sim.SetCommand(k, team.commands()[k]);
+    const double t = static_cast<double>(sim.time_ns()) * 1e-9;
+    while (next < due.size() && t >= due[next] - 1e-9) {
+      ExplorationSample sample;
+      sample.time_s = due[next];
+      sample.explored_m2 = sim.explored_area_m2();
+      for (int k = 0; k < sim.robot_count(); ++k) {
+        sample.collisions += static_cast<int>(sim.truth(k).collisions);
+      }
+      result.samples.push_back(sample);
+      ++next;
+    }
+  }
+  for (int k = 0; k < sim.robot_count(); ++k) {
+    result.collisions += static_cast<int>(sim.truth(k).collisions);
+  }
+  result.max_pose_error_m = team.max_pose_error();
+  result.final_pose_error_m = team.final_pose_error();
+  result.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace saviour::navigation

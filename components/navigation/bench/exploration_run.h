@@ -1,0 +1,59 @@
+// One exploration run in-process, for the benchmark: the simulator library steps the world;
+// every robot has its own SLAM (components/slam, on its own scans and odometry, started at the
+// true start pose as the node's --initial-pose does) or the ground-truth pose (a labelled
+// second variant), and its own explorer: the potential-field Navigator or the frontier
+// baseline. Commands are computed at the scan rate (10 Hz, as the node's timer). Robots do not
+// hear each other (as in today's missions: no routing yet); they see each other in the laser.
+// Deterministic: a pure function of the world, the options and the seed.
+#ifndef SAVIOUR_NAVIGATION_BENCH_EXPLORATION_RUN_H_
+#define SAVIOUR_NAVIGATION_BENCH_EXPLORATION_RUN_H_
+
+#include <string>
+#include <vector>
+
+#include "frontier_explorer.h"
+#include "saviour/dds/status.h"
+#include "saviour/navigation/navigator.h"
+#include "saviour/simulator/world.h"
+
+namespace saviour::navigation {
+
+enum class Explorer { kField, kFrontier };
+enum class PoseSource { kSlam, kTruth };
+
+struct ExplorationOptions {
+  Explorer explorer = Explorer::kField;
+  PoseSource pose = PoseSource::kSlam;
+  int robots = 1;
+  uint64_t seed = 1;
+  double duration_s = 600;
+  std::vector<double> sample_times_s = {60, 120, 300, 600};
+  NavigatorOptions navigator;
+  FrontierExplorerOptions frontier;  // grid bounds are filled in from the world
+};
+
+struct ExplorationSample {
+  double time_s = 0;
+  double explored_m2 = 0;
+  int collisions = 0;  // summed over robots, so far
+};
+
+struct ExplorationResult {
+  std::vector<ExplorationSample> samples;
+  double free_area_m2 = 0;  // reachable floor (FreeArea)
+  int collisions = 0;
+  double max_pose_error_m = 0;    // SLAM estimate vs truth, worst over robots and scans
+  double final_pose_error_m = 0;  // worst over robots at the end
+  double wall_s = 0;              // wall-clock time of the run
+};
+
+// The floor area robots can reach from the first start pose, on the simulator's coverage
+// grid (cell centres joined by unobstructed moves to the 4 neighbours): the denominator of
+// "% of free area".
+double FreeArea(const simulator::World& world, double cell_m);
+
+Result<ExplorationResult> RunExploration(simulator::World world, const ExplorationOptions& options);
+
+}  // namespace saviour::navigation
+
+#endif  // SAVIOUR_NAVIGATION_BENCH_EXPLORATION_RUN_H_

@@ -1,0 +1,83 @@
+#include "exploration_run.h"
+
+#include <gtest/gtest.h>
+
+#include "saviour/simulator/world_file.h"
+
+namespace saviour::navigation {
+namespace {
+
+simulator::World TestRoom() {
+  auto world = simulator::LoadWorldFile(std::string(SAVIOUR_SOURCE_DIR) +
+                                        "/launch_configs/worlds/test_room.yaml");
+  EXPECT_TRUE(world.ok()) << world.status().message();
+  return world.value();
+}
+
+TEST(FreeAreaTest, CountsTheReachableFloorOfTheTestRoom) {
+  // 10 x 8 m inside the outer walls, both rooms reachable through the open door.
+  const double area = FreeArea(TestRoom(), 0.5);
+  EXPECT_GT(area, 70.0);
+  EXPECT_LE(area, 80.0);
+}
+
+TEST(FreeAreaTest, AClosedDoorKeepsTheRoomBehindItOut) {
+  auto world = simulator::ParseWorld(
+      "name: two_rooms\nrobots:\n  - {id: robot1, pose: [1, 1, 0]}\nwalls:\n"
+      "  - {polyline: [[0, 0], [8, 0], [8, 4], [0, 4]], closed: true}\n"
+      "  - {from: [4, 0], to: [4, 1.5]}\n  - {from: [4, 2.5], to: [4, 4]}\n"
+      "doors:\n  - {id: d, from: [4, 1.5], to: [4, 2.5], open: false}\n",
+      "two_rooms.yaml");
+  ASSERT_TRUE(world.ok()) << world.status().message();
+  EXPECT_NEAR(FreeArea(world.value(), 0.5), 16.0, 0.01);
+}
+
+ExplorationOptions Short(Explorer explorer, PoseSource pose, int robots, double seconds) {
+  ExplorationOptions options;
+  options.explorer = explorer;
+  options.pose = pose;
+  options.robots = robots;
+  options.duration_s = seconds;
+  options.sample_times_s = {seconds / 2, seconds};
+  return options;
+}
+
+TEST(ExplorationRunTest, RejectsBadOptions) {
+  EXPECT_FALSE(RunExploration(TestRoom(), Short(Explorer::kField, PoseSource::kTruth, 0, 10)).ok());
+  EXPECT_FALSE(RunExploration(TestRoom(), Short(Explorer::kField, PoseSource::kTruth, 1, -1)).ok());
+}
+
+TEST(ExplorationRunTest, IsDeterministic) {
+  const auto options = Short(Explorer::kFrontier, PoseSource::kSlam, 2, 30);
+  auto a = RunExploration(TestRoom(), options);
+  auto b = RunExploration(TestRoom(), options);
+  ASSERT_TRUE(a.ok() && b.ok());
+  ASSERT_EQ(a.value().samples.size(), 2u);
+  for (size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(a.value().samples[i].explored_m2, b.value().samples[i].explored_m2);
+  }
+  EXPECT_EQ(a.value().max_pose_error_m, b.value().max_pose_error_m);
+}
+
+class ExplorersTest : public ::testing::TestWithParam<std::tuple<Explorer, PoseSource>> {};
+
+// Two robots in the test room for two simulated minutes: most of it seen, nothing hit.
+TEST_P(ExplorersTest, TwoRobotsExploreTheTestRoomWithoutCollision) {
+  const auto [explorer, pose] = GetParam();
+  auto result = RunExploration(TestRoom(), Short(explorer, pose, 2, 120));
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  const ExplorationResult& r = result.value();
+  EXPECT_GT(r.samples.back().explored_m2, 0.75 * r.free_area_m2);
+  EXPECT_EQ(r.collisions, 0);
+  if (pose == PoseSource::kSlam) {
+    EXPECT_LT(r.max_pose_error_m, 0.5);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Both, ExplorersTest,
+    ::testing::Combine(::testing::Values(Explorer::kField, Explorer::kFrontier),
+                       ::testing::Values(PoseSource::kSlam, PoseSource::kTruth)));
+
+}  // namespace
+}  // namespace saviour::navigation
