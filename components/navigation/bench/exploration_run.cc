@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <optional>
 
@@ -35,6 +36,12 @@ class Team : public simulator::SimulationListener {
       }
       if (options.explorer == Explorer::kField) {
         robot.navigator = std::make_unique<Navigator>(options.navigator);
+        if (options.goal) {
+          Order order;
+          order.kind = Order::Kind::kGoal;
+          order.goal = *options.goal;
+          robot.navigator->HandleOrder(order);
+        }
       } else {
         robot.frontier = std::make_unique<FrontierExplorer>(options.frontier);
       }
@@ -86,6 +93,7 @@ class Team : public simulator::SimulationListener {
       navigator.SetScan(angle_min, increment, ranges, range_max);
       const NavigationOutput out = navigator.Update(t);
       commands_[k] = {out.linear_mps, out.angular_rps};
+      robot.mode = static_cast<int>(out.mode);
     } else {
       const FrontierCommand out =
           robot.frontier->Update(pose, angle_min, increment, ranges, range_max, t);
@@ -94,6 +102,7 @@ class Team : public simulator::SimulationListener {
   }
 
   const std::vector<simulator::VelocityCommand>& commands() const { return commands_; }
+  int mode(int k) const { return robots_[k].mode; }
   double max_pose_error() const { return max_pose_error_; }
   double final_pose_error() const {
     double worst = 0;
@@ -108,6 +117,7 @@ class Team : public simulator::SimulationListener {
     std::unique_ptr<Navigator> navigator;
     std::unique_ptr<FrontierExplorer> frontier;
     double pose_error = 0;
+    int mode = -1;  // the field's last Mode
   };
   const simulator::Simulation& sim_;
   std::vector<Robot> robots_;
@@ -117,7 +127,7 @@ class Team : public simulator::SimulationListener {
 
 }  // namespace
 
-double FreeArea(const simulator::World& world, double cell_m) {
+double FreeArea(const simulator::World& world, double cell_m, double range_max_m) {
   if (world.robot_starts.empty() || cell_m <= 0) return 0;
   simulator::Vec2 lo, hi;
   world.Bounds(&lo, &hi);
@@ -131,25 +141,48 @@ double FreeArea(const simulator::World& world, double cell_m) {
   const int sx = static_cast<int>(std::floor((start.x() - lo.x()) / cell_m));
   const int sy = static_cast<int>(std::floor((start.y() - lo.y()) / cell_m));
   if (sx < 0 || sy < 0 || sx >= width || sy >= height) return 0;
-  std::vector<uint8_t> seen(static_cast<size_t>(width) * height, 0);
-  std::vector<std::pair<int, int>> stack{{sx, sy}};
-  seen[static_cast<size_t>(sy) * width + sx] = 1;
-  int64_t count = 0;
+  // The floor: cell centres joined to their 4 neighbours by unobstructed moves.
+  std::vector<uint8_t> reachable(static_cast<size_t>(width) * height, 0);
+  std::vector<std::pair<int, int>> stack{{sx, sy}}, floor;
+  reachable[static_cast<size_t>(sy) * width + sx] = 1;
   const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
   while (!stack.empty()) {
     const auto [x, y] = stack.back();
     stack.pop_back();
-    ++count;
+    floor.push_back({x, y});
     for (int k = 0; k < 4; ++k) {
       const int nx = x + dx[k], ny = y + dy[k];
       if (nx < 0 || ny < 0 || nx >= width || ny >= height) continue;
-      uint8_t& s = seen[static_cast<size_t>(ny) * width + nx];
-      if (s) continue;
-      const simulator::Vec2 from = centre(x, y);
+      uint8_t& r = reachable[static_cast<size_t>(ny) * width + nx];
+      if (r) continue;
       const simulator::Vec2 direction(dx[k], dy[k]);
-      if (index.CastRay(from, direction, cell_m) < cell_m) continue;  // a wall between
-      s = 1;
+      if (index.CastRay(centre(x, y), direction, cell_m) < cell_m) continue;  // a wall between
+      r = 1;
       stack.push_back({nx, ny});
+    }
+  }
+  // What a laser on that floor can sweep, marked as the simulator marks explored cells
+  // (Simulation::MarkExplored: 90 beams, cell/2 steps up to the return).
+  std::vector<uint8_t> swept(reachable.size(), 0);
+  int64_t count = 0;
+  constexpr int kBeams = 90;
+  for (const auto& [x, y] : floor) {
+    const simulator::Vec2 from = centre(x, y);
+    for (int b = 0; b < kBeams; ++b) {
+      const double angle = 2 * M_PI * b / kBeams;
+      const simulator::Vec2 direction(std::cos(angle), std::sin(angle));
+      const double range = index.CastRay(from, direction, range_max_m);
+      for (double t = 0; t < range; t += cell_m / 2) {
+        const simulator::Vec2 p = from + t * direction - lo;
+        const int cx = static_cast<int>(std::floor(p.x() / cell_m));
+        const int cy = static_cast<int>(std::floor(p.y() / cell_m));
+        if (cx < 0 || cy < 0 || cx >= width || cy >= height) break;
+        uint8_t& c = swept[static_cast<size_t>(cy) * width + cx];
+        if (!c) {
+          c = 1;
+          ++count;
+        }
+      }
     }
   }
   return static_cast<double>(count) * cell_m * cell_m;
@@ -158,6 +191,9 @@ double FreeArea(const simulator::World& world, double cell_m) {
 Result<ExplorationResult> RunExploration(simulator::World world,
                                          const ExplorationOptions& options) {
   if (options.robots < 1) return Status::Error("robots must be at least 1");
+  if (options.goal && options.explorer != Explorer::kField) {
+    return Status::Error("a goal is for the field's GOAL order only");
+  }
   if (!(options.duration_s > 0) || !std::isfinite(options.duration_s)) {
     return Status::Error("duration must be a positive number of seconds");
   }
@@ -167,7 +203,7 @@ Result<ExplorationResult> RunExploration(simulator::World world,
   sim_options.camera_enabled = false;  // the field's coverage uses the laser within the FOV
   sim_options.radio_enabled = false;
   ExplorationResult result;
-  result.free_area_m2 = FreeArea(world, sim_options.coverage_cell_m);
+  result.free_area_m2 = FreeArea(world, sim_options.coverage_cell_m, sim_options.laser.range_max_m);
 
   ExplorationOptions run = options;
   simulator::Vec2 lo, hi;
@@ -186,11 +222,38 @@ Result<ExplorationResult> RunExploration(simulator::World world,
   std::vector<double> due = run.sample_times_s;
   std::sort(due.begin(), due.end());
   size_t next = 0;
+  std::vector<uint32_t> seen_collisions(static_cast<size_t>(sim.robot_count()), 0);
   const int64_t end_ns = static_cast<int64_t>(std::llround(run.duration_s * 1e9));
   while (sim.time_ns() < end_ns) {
     sim.Step(&team);
-    for (int k = 0; k < sim.robot_count(); ++k) sim.SetCommand(k, team.commands()[k]);
     const double t = static_cast<double>(sim.time_ns()) * 1e-9;
+    for (int k = 0; k < sim.robot_count(); ++k) {
+      const simulator::DriveState& drive = sim.truth(k);
+      if (drive.collisions > seen_collisions[k]) {
+        seen_collisions[k] = drive.collisions;
+        char line[160];
+        std::snprintf(line, sizeof(line), "t=%.2f s %s at (%.2f, %.2f, %.2f rad) cmd (%.2f, %.2f)",
+                      t, sim.robot_id(k).c_str(), drive.pose.x_m, drive.pose.y_m,
+                      drive.pose.yaw_rad, team.commands()[k].linear_mps,
+                      team.commands()[k].angular_radps);
+        result.collision_events.push_back(line);
+      }
+      sim.SetCommand(k, team.commands()[k]);
+    }
+    if (run.goal && result.goal_reached_s < 0 &&
+        (sim.truth(0).pose.position() - *run.goal).norm() < run.goal_tolerance_m) {
+      result.goal_reached_s = t;
+      break;
+    }
+    if (run.trace_period_s > 0 && sim.time_ns() % static_cast<int64_t>(run.trace_period_s * 1e9) <
+                                      sim_options.step_s * 1e9 - 1) {
+      for (int k = 0; k < sim.robot_count(); ++k) {
+        const simulator::Pose2& p = sim.truth(k).pose;
+        std::fprintf(stderr, "t=%.0f %s (%.2f, %.2f, %.2f) mode %d cmd (%.2f, %.2f)\n", t,
+                     sim.robot_id(k).c_str(), p.x_m, p.y_m, p.yaw_rad, team.mode(k),
+                     team.commands()[k].linear_mps, team.commands()[k].angular_radps);
+      }
+    }
     while (next < due.size() && t >= due[next] - 1e-9) {
       ExplorationSample sample;
       sample.time_s = due[next];

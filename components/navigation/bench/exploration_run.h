@@ -8,6 +8,7 @@
 #ifndef SAVIOUR_NAVIGATION_BENCH_EXPLORATION_RUN_H_
 #define SAVIOUR_NAVIGATION_BENCH_EXPLORATION_RUN_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,11 @@ struct ExplorationOptions {
   double duration_s = 600;
   std::vector<double> sample_times_s = {60, 120, 300, 600};
   NavigatorOptions navigator;
+  // Set: the field's robots are ordered to this goal (GOAL order) instead of exploring, and
+  // the run ends when robot 1 is within goal_tolerance_m of it (truth).
+  std::optional<Vec2> goal;
+  double goal_tolerance_m = 0.5;
+  double trace_period_s = 0;         // > 0: every robot's true pose (and field mode) to stderr
   FrontierExplorerOptions frontier;  // grid bounds are filled in from the world
 };
 
@@ -40,17 +46,21 @@ struct ExplorationSample {
 
 struct ExplorationResult {
   std::vector<ExplorationSample> samples;
-  double free_area_m2 = 0;  // reachable floor (FreeArea)
+  double free_area_m2 = 0;  // FreeArea
   int collisions = 0;
+  double goal_reached_s = -1;     // with a goal: when robot 1 got there; -1: never
   double max_pose_error_m = 0;    // SLAM estimate vs truth, worst over robots and scans
   double final_pose_error_m = 0;  // worst over robots at the end
   double wall_s = 0;              // wall-clock time of the run
+  // One line per contact: sim time, robot, true pose, the command it was driving.
+  std::vector<std::string> collision_events;
 };
 
-// The floor area robots can reach from the first start pose, on the simulator's coverage
-// grid (cell centres joined by unobstructed moves to the 4 neighbours): the denominator of
-// "% of free area".
-double FreeArea(const simulator::World& world, double cell_m);
+// The free area to explore, as the simulator counts explored area: the coverage-grid cells
+// (cell_m) a laser of range_max_m can sweep from the floor the robots can reach from the
+// first start pose (cell centres joined by unobstructed moves to their 4 neighbours). An
+// explorer that swept everything reads 100 %; the denominator of "% of free area".
+double FreeArea(const simulator::World& world, double cell_m, double range_max_m = 20.0);
 
 Result<ExplorationResult> RunExploration(simulator::World world, const ExplorationOptions& options);
 

@@ -91,7 +91,8 @@ int main(int argc, char** argv) {
   std::string worlds = "office,collapsed_building", robots = "1,2,4", explorers = "field,frontier";
   std::string pose = "slam", csv_path,
               world_dir = std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/worlds";
-  double minutes = 10;
+  double minutes = 10, trace = 0;
+  std::vector<double> goal;
   uint64_t seed = 1;
   std::vector<std::string> parameters;
   app.add_option("--worlds", worlds, "world names (files in --world-dir) or .yaml paths");
@@ -103,6 +104,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "simulator seed");
   app.add_option("--csv", csv_path, "also write the rows as CSV here");
   app.add_option("--world-dir", world_dir, "where world names are looked up");
+  app.add_option("--trace", trace, "every this many simulated s, each robot's pose to stderr");
+  app.add_option("--goal", goal, "X Y: the field drives robot 1 there (GOAL order), no exploring")
+      ->expected(2);
   app.add_option("-p,--param", parameters, "name:=value (navigator / frontier options)");
   CLI11_PARSE(app, argc, argv);
 
@@ -110,6 +114,8 @@ int main(int argc, char** argv) {
   base.pose = pose == "truth" ? PoseSource::kTruth : PoseSource::kSlam;
   base.seed = seed;
   base.duration_s = minutes * 60;
+  base.trace_period_s = trace;
+  if (goal.size() == 2) base.goal = saviour::navigation::Vec2(goal[0], goal[1]);
   base.sample_times_s.clear();
   for (double m : {1.0, 2.0, 5.0, 10.0}) {
     if (m <= minutes + 1e-9) base.sample_times_s.push_back(m * 60);
@@ -199,6 +205,10 @@ int main(int argc, char** argv) {
           }
         }
         std::printf(" %5d %7.2f %7.1f\n", r.collisions, r.max_pose_error_m, r.wall_s);
+        if (options.goal)
+          std::printf("    goal reached after %.1f s (-1: not)\n", r.goal_reached_s);
+        for (const std::string& event : r.collision_events)
+          std::printf("    contact: %s\n", event.c_str());
         std::fflush(stdout);
       }
     }

@@ -255,6 +255,36 @@ NavigationOutput Navigator::FollowField(NavigationOutput output) {
   }
   output.linear_mps = LimitSpeed(linear, angular, scan_points_, options_.safety);
   output.safety_limited = output.linear_mps < linear - 1e-9;
+  if (output.safety_limited && options_.blocked_steering &&
+      output.linear_mps < options_.blocked_fraction * linear) {
+    // The field points into what the safety layer forbids (a wall grazed at a door jamb, the
+    // inside of a trap): a deadlock if the robot only turns by the small heading error.
+    // Steer to the nearest heading, either side of the field's, that is free to drive.
+    const double error = WrapAngle(std::atan2(total.y(), total.x()) - pose_->yaw);
+    const double speed = std::max(linear, 0.2);
+    std::vector<Vec2> rotated(scan_points_.size());
+    for (int k = 1; k * options_.blocked_step_rad <= M_PI / 2 + 1e-9; ++k) {
+      bool found = false;
+      for (double sign : {1.0, -1.0}) {
+        const double heading = WrapAngle(error + sign * k * options_.blocked_step_rad);
+        const double c = std::cos(heading), s = std::sin(heading);
+        for (size_t i = 0; i < scan_points_.size(); ++i) {
+          const Vec2& p = scan_points_[i];
+          rotated[i] = Vec2(c * p.x() + s * p.y(), -s * p.x() + c * p.y());
+        }
+        if (LimitSpeed(speed, 0, rotated, options_.safety) >= 0.5 * speed) {
+          angular = std::clamp(options_.turn_gain * heading, -options_.max_turn_rps,
+                               options_.max_turn_rps);
+          const double alignment = std::max(0.0, std::cos(heading));
+          output.linear_mps =
+              LimitSpeed(speed * alignment * alignment, angular, scan_points_, options_.safety);
+          found = true;
+          break;
+        }
+      }
+      if (found) break;
+    }
+  }
   output.angular_rps = angular;
   return output;
 }

@@ -58,6 +58,11 @@ struct NavigatorOptions {
   double stuck_distance_m = 0.25;       // ... and must exceed this
   double escape_duration_s = 3.0;
   int obstacle_sectors = 24;  // the live scan enters the field as one point per sector
+  // When the safety layer cuts the field's speed below blocked_fraction, steer to the nearest
+  // heading (in blocked_step_rad steps, up to 90 degrees either side) it lets the robot drive.
+  bool blocked_steering = true;
+  double blocked_fraction = 0.25;
+  double blocked_step_rad = 0.17453292519943295;  // 10 degrees
 };
 
 struct Victim {
