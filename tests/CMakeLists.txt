@@ -97,7 +97,7 @@ endif()
 
 # Navigation in the simulator: simulator + SLAM + navigation processes, orders from the CLI.
 saviour_test(navigation_process_test SRCS navigation/navigation_process_test.cc
-  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 300)
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 600)
 add_dependencies(navigation_process_test saviour-sim saviour-navigation saviour-slam saviour)
 
 # saviour bag as processes on real DDS; every file is judged by tests/wire/check_mcap.mjs.

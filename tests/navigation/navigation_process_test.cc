@@ -1,6 +1,6 @@
 // Navigation in the simulator with real processes: the simulator, the robot's SLAM node and
 // its navigation node, orders sent with `saviour topic pub` as an operator would; judged by
-// the simulator's ground truth (position, collisions). Domains 121-126.
+// the simulator's ground truth (position, collisions). Domains 121-126 and 130-136.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -8,7 +8,9 @@
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <sstream>
 #include <thread>
+#include <vector>
 
 #include "subprocess.h"
 
@@ -20,11 +22,37 @@ using namespace std::chrono_literals;
 
 const std::string kSaviour = std::string(SAVIOUR_BIN_DIR) + "/saviour";
 const std::string kWorlds = std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/worlds";
+const std::string kTextures = std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/textures";
+const std::string kTestWorlds = std::string(SAVIOUR_SOURCE_DIR) + "/tests/data/navigation";
 
-struct Truth {
+// `saviour slam node` for `robot` on `domain`, started at "X Y YAW".
+std::vector<std::string> SlamCommand(int domain, const std::string& robot,
+                                     const std::string& start) {
+  std::vector<std::string> command = {kSaviour,
+                                      "slam",
+                                      "node",
+                                      "--robot",
+                                      robot,
+                                      "--domain",
+                                      std::to_string(domain),
+                                      "--use-sim-time",
+                                      "--initial-pose"};
+  std::stringstream in(start);
+  for (std::string word; in >> word;) command.push_back(word);
+  return command;
+}
+
+struct RobotTruth {
   double x = 0, y = 0;
   int collisions = 0;
+};
+
+struct Truth {
+  double x = 0, y = 0;  // robot 1
+  int collisions = 0;   // robot 1
   double sim_time_s = 0;
+  double explored_m2 = 0;
+  std::vector<RobotTruth> robots;
 };
 
 std::optional<Truth> ReadTruth(int station_domain) {
@@ -42,19 +70,24 @@ std::optional<Truth> ReadTruth(int station_domain) {
   truth.y = robot["pose"]["position"]["y"].get<double>();
   truth.collisions = robot["collisions"].get<int>();
   truth.sim_time_s = sample["header"]["stamp"]["sec"].get<double>();
+  truth.explored_m2 = sample["explored_area_m2"].get<double>();
+  for (const auto& r : sample["robots"]) {
+    truth.robots.push_back({r["pose"]["position"]["x"].get<double>(),
+                            r["pose"]["position"]["y"].get<double>(), r["collisions"].get<int>()});
+  }
   return truth;
 }
 
-// One robot in the office world with SLAM and navigation, idle until ordered.
+// One robot with SLAM and navigation, idle until ordered; the office world by default.
 class OfficeRobot {
  public:
-  explicit OfficeRobot(int base)
+  explicit OfficeRobot(int base, const std::string& world = kWorlds + "/office.yaml",
+                       const std::string& start = "1.2 14.4 0", int duration_s = 400)
       : base_(base),
-        sim_({kSaviour, "sim", "run", "--world", kWorlds + "/office.yaml", "--robots", "1",
-              "--domain-base", std::to_string(base), "--real-time-factor", "2", "--duration",
-              "400"}),
-        slam_({kSaviour, "slam", "node", "--robot", "robot1", "--domain", std::to_string(base + 1),
-               "--use-sim-time", "--initial-pose", "1.2", "14.4", "0"}),
+        sim_({kSaviour, "sim", "run", "--world", world, "--robots", "1", "--domain-base",
+              std::to_string(base), "--real-time-factor", "2", "--duration",
+              std::to_string(duration_s), "--textures", kTextures}),
+        slam_(SlamCommand(base + 1, "robot1", start)),
         navigation_({kSaviour, "navigation", "node", "--robot", "robot1", "--mode", "idle",
                      "--domain", std::to_string(base + 1), "--use-sim-time"}) {}
 
@@ -123,6 +156,70 @@ TEST(NavigationProcessTest, FollowsAPathThroughADoorIntoTheOpenPlanArea) {
       << "stopped at (" << truth->x << ", " << truth->y << ") after " << truth->sim_time_s << " s\n"
       << robot.Logs();
   EXPECT_EQ(truth->collisions, 0);
+}
+
+// The U-trap (tests/data/navigation/u_trap.yaml): the goal lies behind a U open towards the
+// robot, so the straight line leads into the pocket. The repellers dropped every 15 s, the
+// stuck escape and the blocked-heading steering must get it out and round, without a contact.
+TEST(NavigationProcessTest, EscapesAUTrapToTheGoalWithoutCollision) {
+  OfficeRobot robot(130, kTestWorlds + "/u_trap.yaml", "2 5 0", 1200);
+  ASSERT_TRUE(robot.Ready());
+  ASSERT_TRUE(robot.Order(
+      "command_id: 1, kind: 1, goal: {position: {x: 13.0, y: 5.0}, orientation: {w: 1.0}}"));
+  const auto truth = robot.WaitUntilNear(13.0, 5.0, 0.8, 400s);
+  ASSERT_TRUE(truth);
+  EXPECT_LT(std::hypot(truth->x - 13.0, truth->y - 5.0), 0.8)
+      << "stopped at (" << truth->x << ", " << truth->y << ") after " << truth->sim_time_s << " s\n"
+      << robot.Logs();
+  EXPECT_EQ(truth->collisions, 0);
+}
+
+// Two robots exploring the office on their own (simulator + SLAM + navigation per robot, as
+// launch_configs/test_mission.yaml runs them): they cannot hear each other yet (no routing),
+// so avoiding each other rests on the scan and the safety layer. Zero contacts, counted by
+// the simulator, over the whole run; both robots explore.
+TEST(NavigationProcessTest, TwoRobotsExploreWithoutCollidingWithWallsOrEachOther) {
+  const int base = 133;
+  const double sim_duration_s = 240;
+  Subprocess sim({kSaviour, "sim", "run", "--world", kWorlds + "/office.yaml", "--robots", "2",
+                  "--domain-base", std::to_string(base), "--real-time-factor", "2", "--duration",
+                  std::to_string(static_cast<int>(sim_duration_s) + 60)});
+  const std::string starts[2] = {"1.2 14.4 0", "1.2 15.6 0"};
+  std::vector<std::unique_ptr<Subprocess>> nodes;
+  for (int k = 0; k < 2; ++k) {
+    const std::string robot = "robot" + std::to_string(k + 1);
+    const std::string domain = std::to_string(base + 1 + k);
+    nodes.push_back(std::make_unique<Subprocess>(SlamCommand(base + 1 + k, robot, starts[k])));
+    nodes.push_back(std::make_unique<Subprocess>(std::vector<std::string>{
+        kSaviour, "navigation", "node", "--robot", robot, "--team", "robot1,robot2", "--mode",
+        "explore", "--domain", domain, "--use-sim-time"}));
+  }
+  ASSERT_TRUE(sim.WaitForOutput("domains:", 60s));
+  for (auto& node : nodes) ASSERT_TRUE(node->WaitForOutput(" node", 60s));
+  // Poll the truth until the simulated duration has passed; the contact counters only grow.
+  std::optional<Truth> last;
+  const auto deadline = std::chrono::steady_clock::now() + 420s;
+  while (std::chrono::steady_clock::now() < deadline) {
+    auto truth = ReadTruth(base);
+    if (truth) last = truth;
+    if (last && last->sim_time_s >= sim_duration_s) break;
+    std::this_thread::sleep_for(5s);
+  }
+  ASSERT_TRUE(last);
+  ASSERT_EQ(last->robots.size(), 2u);
+  EXPECT_GE(last->sim_time_s, sim_duration_s) << "the simulation did not get that far in time";
+  for (int k = 0; k < 2; ++k) {
+    const RobotTruth& r = last->robots[k];
+    EXPECT_EQ(r.collisions, 0) << "robot" << k + 1 << " at (" << r.x << ", " << r.y << ")";
+    // Exploring: each robot left the start area.
+    EXPECT_GT(std::hypot(r.x - 1.2, r.y - 15.0), 2.0) << "robot" << k + 1 << " did not explore";
+  }
+  EXPECT_GT(last->explored_m2, 250.0);
+  std::printf("two robots: %.0f s simulated, %.0f m^2 explored, contacts %d + %d\n",
+              last->sim_time_s, last->explored_m2, last->robots[0].collisions,
+              last->robots[1].collisions);
+  for (auto& node : nodes) node->Signal(SIGINT);
+  for (auto& node : nodes) node->Wait(20s);
 }
 
 }  // namespace

@@ -94,6 +94,7 @@ class Team : public simulator::SimulationListener {
       const NavigationOutput out = navigator.Update(t);
       commands_[k] = {out.linear_mps, out.angular_rps};
       robot.mode = static_cast<int>(out.mode);
+      robot.forces = out.forces;
     } else {
       const FrontierCommand out =
           robot.frontier->Update(pose, angle_min, increment, ranges, range_max, t);
@@ -103,6 +104,7 @@ class Team : public simulator::SimulationListener {
 
   const std::vector<simulator::VelocityCommand>& commands() const { return commands_; }
   int mode(int k) const { return robots_[k].mode; }
+  const ForceBreakdown& forces(int k) const { return robots_[k].forces; }
   double max_pose_error() const { return max_pose_error_; }
   double final_pose_error() const {
     double worst = 0;
@@ -118,6 +120,7 @@ class Team : public simulator::SimulationListener {
     std::unique_ptr<FrontierExplorer> frontier;
     double pose_error = 0;
     int mode = -1;  // the field's last Mode
+    ForceBreakdown forces;
   };
   const simulator::Simulation& sim_;
   std::vector<Robot> robots_;
@@ -208,7 +211,7 @@ Result<ExplorationResult> RunExploration(simulator::World world,
   ExplorationOptions run = options;
   simulator::Vec2 lo, hi;
   world.Bounds(&lo, &hi);
-  const double margin = 10.0;  // room for a drifting estimate
+  const double margin = 5.0;  // room for a drifting estimate
   OccupancyGridOptions& grid = run.frontier.grid;
   grid.origin = Vec2(lo.x() - margin, lo.y() - margin);
   grid.width = static_cast<int>(std::ceil((hi.x() - lo.x() + 2 * margin) / grid.cell_m));
@@ -249,9 +252,14 @@ Result<ExplorationResult> RunExploration(simulator::World world,
                                       sim_options.step_s * 1e9 - 1) {
       for (int k = 0; k < sim.robot_count(); ++k) {
         const simulator::Pose2& p = sim.truth(k).pose;
-        std::fprintf(stderr, "t=%.0f %s (%.2f, %.2f, %.2f) mode %d cmd (%.2f, %.2f)\n", t,
-                     sim.robot_id(k).c_str(), p.x_m, p.y_m, p.yaw_rad, team.mode(k),
-                     team.commands()[k].linear_mps, team.commands()[k].angular_radps);
+        const ForceBreakdown& f = team.forces(k);
+        std::fprintf(stderr,
+                     "t=%.1f %s (%.2f, %.2f, %.2f) mode %d cmd (%.2f, %.2f) walls (%.2f, %.2f) "
+                     "uncleared (%.2f, %.2f) repellers (%.2f, %.2f) goal (%.2f, %.2f)\n",
+                     t, sim.robot_id(k).c_str(), p.x_m, p.y_m, p.yaw_rad, team.mode(k),
+                     team.commands()[k].linear_mps, team.commands()[k].angular_radps, f.walls.x(),
+                     f.walls.y(), f.uncleared.x(), f.uncleared.y(), f.repellers.x(),
+                     f.repellers.y(), f.goal.x(), f.goal.y());
       }
     }
     while (next < due.size() && t >= due[next] - 1e-9) {

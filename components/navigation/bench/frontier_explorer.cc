@@ -142,13 +142,23 @@ bool FrontierExplorer::Plan(const Vec2& start) {
   int sx, sy;
   path_.clear();
   if (!grid_.CellOf(start, &sx, &sy)) return false;
-  const int cells = grid_.width() * grid_.height();
-  std::vector<float> cost(static_cast<size_t>(cells), std::numeric_limits<float>::infinity());
-  std::vector<int> parent(static_cast<size_t>(cells), -1);
+  const size_t cells = static_cast<size_t>(grid_.width()) * grid_.height();
+  if (cost_.size() != cells) {
+    cost_.assign(cells, std::numeric_limits<float>::infinity());
+    parent_.assign(cells, -1);
+  }
+  for (int cell : touched_) {  // only what the last search wrote
+    cost_[cell] = std::numeric_limits<float>::infinity();
+    parent_[cell] = -1;
+  }
+  touched_.clear();
+  std::vector<float>& cost = cost_;
+  std::vector<int>& parent = parent_;
   using Entry = std::pair<float, int>;
   std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
   const int begin = grid_.Index(sx, sy);
   cost[begin] = 0;
+  touched_.push_back(begin);
   open.push({0.0f, begin});
   int target = -1;
   while (!open.empty()) {
@@ -174,6 +184,7 @@ bool FrontierExplorer::Plan(const Vec2& start) {
         if (grid_.Blocked(neighbour)) step += 50.0f;
         const float next = c + step;
         if (next < cost[neighbour]) {
+          if (std::isinf(cost[neighbour])) touched_.push_back(neighbour);
           cost[neighbour] = next;
           parent[neighbour] = cell;
           open.push({next, neighbour});
@@ -253,6 +264,25 @@ FrontierCommand FrontierExplorer::Update(const Pose2& pose, double angle_min,
     if (!std::isfinite(range) || range <= 0 || range >= range_max * 0.999) continue;
     const double angle = angle_min + angle_increment * static_cast<double>(i);
     points.emplace_back(range * std::cos(angle), range * std::sin(angle));
+  }
+  // As move_base's local planner checks its costmap, not only the latest scan: occupied cells
+  // close by count too (a zero-thickness wall seen edge-on gives the laser no return).
+  int rx, ry;
+  if (grid_.CellOf(pose.position, &rx, &ry)) {
+    const int reach = static_cast<int>(std::ceil(options_.memory_radius_m / options_.grid.cell_m));
+    const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+    for (int y = ry - reach; y <= ry + reach; ++y) {
+      for (int x = rx - reach; x <= rx + reach; ++x) {
+        if (!grid_.Inside(x, y) || !grid_.Occupied(grid_.Index(x, y))) continue;
+        // The cell's point nearest to the robot: the wall is somewhere in the cell.
+        const Vec2 centre = grid_.Centre(grid_.Index(x, y));
+        const double half = options_.grid.cell_m / 2;
+        const Vec2 closest(std::clamp(pose.position.x(), centre.x() - half, centre.x() + half),
+                           std::clamp(pose.position.y(), centre.y() - half, centre.y() + half));
+        const Vec2 d = closest - pose.position;
+        points.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+      }
+    }
   }
   command.linear_mps = LimitSpeed(linear, command.angular_rps, points, options_.safety);
   command.safety_limited = command.linear_mps < linear - 1e-9;

@@ -5,8 +5,8 @@
 // over the inflated grid, which also yields the shortest path to it (navfn, move_base's
 // default global planner, is that same Dijkstra; A* with an admissible heuristic returns the
 // same path); a pure-pursuit follower drives the path under the same safety layer as the
-// field (safety.h). A goal with no progress for progress_timeout_s is blacklisted, as
-// explore_lite does. Not thread-safe.
+// field (safety.h), fed with the scan and the grid's occupied cells nearby. A goal with no
+// progress for progress_timeout_s is blacklisted, as explore_lite does. Not thread-safe.
 #ifndef SAVIOUR_NAVIGATION_BENCH_FRONTIER_EXPLORER_H_
 #define SAVIOUR_NAVIGATION_BENCH_FRONTIER_EXPLORER_H_
 
@@ -75,6 +75,9 @@ struct FrontierExplorerOptions {
   double progress_timeout_s = 15.0;  // no 0.2 m closer to the goal in this long: blacklist it
   double blacklist_radius_m = 0.5;
   double near_cost = 3.0;  // extra cost per step next to obstacles
+  // Occupied grid cells this close join the scan in the safety check (move_base's local
+  // planner avoids what its costmap remembers, not only the latest scan).
+  double memory_radius_m = 1.2;
 };
 
 struct FrontierCommand {
@@ -115,7 +118,10 @@ class FrontierExplorer {
   double best_goal_distance_ = 1e9;
   double last_progress_s_ = 0;
   bool done_ = false;
-  double goal_cost_ = 0;  // path length to goal_ at the last replan
+  std::vector<float> cost_;  // Dijkstra's, kept between plans
+  std::vector<int> parent_;
+  std::vector<int> touched_;  // cells the last plan wrote
+  double goal_cost_ = 0;      // path length to goal_ at the last replan
   int replans_ = 0;
 };
 

@@ -9,6 +9,7 @@ void BindRepulsion(dds::ParameterBindings* bindings, const std::string& prefix,
   bindings->Bind(prefix + ".influence_m", &repulsion->influence_m);
   bindings->Bind(prefix + ".near_distance_m", &repulsion->near_distance_m);
   bindings->Bind(prefix + ".near_gain", &repulsion->near_gain);
+  bindings->Bind(prefix + ".max_force", &repulsion->max_force);
 }
 
 }  // namespace
@@ -56,12 +57,16 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("stuck_distance_m", &o.stuck_distance_m);
   b.Bind("escape_duration_s", &o.escape_duration_s);
   b.Bind("obstacle_sectors", &o.obstacle_sectors);
+  b.Bind("blocked_steering", &o.blocked_steering);
+  b.Bind("blocked_fraction", &o.blocked_fraction);
+  b.Bind("blocked_step_rad", &o.blocked_step_rad);
+  b.Bind("turn_hysteresis_rad", &o.turn_hysteresis_rad);
   if (Status s = b.Apply(parameters, "navigation"); !s.ok()) return s;
   if (o.max_speed_mps <= 0 || o.repeller_period_s <= 0 || o.obstacle_sectors < 4 ||
-      o.field.walls.influence_m <= 0 || o.coverage.cell_m <= 0) {
+      o.field.walls.influence_m <= 0 || o.coverage.cell_m <= 0 || !(o.blocked_step_rad > 0)) {
     return Status::Error(
         "navigation parameters: max_speed_mps, repeller_period_s, field.walls.influence_m and "
-        "coverage.cell_m must be > 0, obstacle_sectors >= 4");
+        "coverage.cell_m, blocked_step_rad must be > 0, obstacle_sectors >= 4");
   }
   return o;
 }

@@ -249,6 +249,11 @@ NavigationOutput Navigator::FollowField(NavigationOutput output) {
   } else {
     const double error = WrapAngle(std::atan2(total.y(), total.x()) - pose_->yaw);
     angular = std::clamp(options_.turn_gain * error, -options_.max_turn_rps, options_.max_turn_rps);
+    // A force nearly behind flips the sign of the error from one update to the next (and the
+    // rotational field turns the force with the robot): keep turning the way it was turning.
+    if (std::abs(error) > options_.turn_hysteresis_rad && last_turn_sign_ != 0) {
+      angular = last_turn_sign_ * options_.max_turn_rps;
+    }
     const double alignment = std::max(0.0, std::cos(error));
     linear = options_.max_speed_mps * alignment * alignment *
              std::min(1.0, total.norm() / options_.force_for_full_speed);
@@ -285,6 +290,7 @@ NavigationOutput Navigator::FollowField(NavigationOutput output) {
       if (found) break;
     }
   }
+  if (std::abs(angular) > 0.1) last_turn_sign_ = angular > 0 ? 1 : -1;
   output.angular_rps = angular;
   return output;
 }

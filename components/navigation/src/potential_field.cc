@@ -17,7 +17,7 @@ Vec2 RepulsiveForce(const Pose2& pose, const Vec2& obstacle, const RepulsionOpti
   const Vec2 direction = away / centre_distance;
   const double alignment = std::abs(direction.dot(pose.Heading()));
   magnitude *= 1.0 - options.rotational_reduction * (1.0 - alignment);
-  return magnitude * direction;
+  return std::min(magnitude, repulsion.max_force) * direction;
 }
 
 Vec2 AttractiveForce(const Vec2& position, const Vec2& target, double gain, double max_force) {

@@ -85,6 +85,20 @@ TEST(ComputeForcesTest, EachForcePointsTheRightWayAndTheTotalIsTheirSum) {
   EXPECT_TRUE(forces.Total().isApprox(sum));
 }
 
+TEST(RepulsiveForceTest, MaxForceCapsTheMagnitudeNotTheDirection) {
+  PotentialFieldOptions options = PlainField();
+  RepulsionOptions capped = options.repellers;
+  capped.max_force = 0.6;
+  // A repeller just dropped beside the robot: inside the disc, at the clearance floor.
+  const Vec2 force = RepulsiveForce(At(0, 0), Vec2(0.05, 0), capped, options);
+  EXPECT_NEAR(force.norm(), 0.6, 1e-12);
+  EXPECT_LT(force.x(), 0);
+  // Far enough out the cap does not bind.
+  const Vec2 weak = RepulsiveForce(At(0, 0), Vec2(1.5, 0), capped, options);
+  EXPECT_GT(weak.norm(), 0);
+  EXPECT_LT(weak.norm(), 0.6);
+}
+
 TEST(ComputeForcesTest, AStrongLinkAddsNoAccessibilityForce) {
   FieldInputs inputs;
   inputs.neighbours = {{Vec2(5, 0), -60}, {Vec2(-5, 0), -92}};

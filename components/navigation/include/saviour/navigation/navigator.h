@@ -61,6 +61,8 @@ struct NavigatorOptions {
   // When the safety layer cuts the field's speed below blocked_fraction, steer to the nearest
   // heading (in blocked_step_rad steps, up to 90 degrees either side) it lets the robot drive.
   bool blocked_steering = true;
+  // A force more than this far behind the heading: keep turning the same way (no flip-flop).
+  double turn_hysteresis_rad = 2.6;
   double blocked_fraction = 0.25;
   double blocked_step_rad = 0.17453292519943295;  // 10 degrees
 };
@@ -132,6 +134,7 @@ class Navigator {
   std::vector<std::pair<double, Vec2>> progress_;  // recent (time, position)
   double escape_until_ = -1;
   double escape_turn_ = 0;
+  int last_turn_sign_ = 0;
 };
 
 }  // namespace saviour::navigation

@@ -18,6 +18,7 @@
 #ifndef SAVIOUR_NAVIGATION_POTENTIAL_FIELD_H_
 #define SAVIOUR_NAVIGATION_POTENTIAL_FIELD_H_
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -30,13 +31,18 @@ struct RepulsionOptions {
   double influence_m = 1.2;  // rho0: no force beyond it
   double near_distance_m = 0.35;
   double near_gain = 4.0;  // multiplies the force inside near_distance_m
+  double max_force = std::numeric_limits<double>::infinity();  // cap on |F| per source
 };
 
 struct PotentialFieldOptions {
   double robot_radius_m = 0.3;
   RepulsionOptions walls;
   RepulsionOptions robots{0.8, 2.0, 0.8, 3.0};
-  RepulsionOptions repellers{0.15, 1.5, 0.5, 1.0};
+  // Capped: a repeller is dropped where the robot stands, so without a cap the next updates
+  // see it at the clearance floor (rho = min_distance_m) and it swamps every other force
+  // (measured: |F| ~ 18000 for a few seconds after each drop, the robot thrown about).
+  // 2.0 from the benchmark (components/navigation/README.md): 0.6 lost the U-trap escape.
+  RepulsionOptions repellers{0.15, 1.5, 0.5, 1.0, 2.0};
   double goal_gain = 1.0;       // k_att, 1/s
   double goal_max_force = 1.0;  // cap on |F_att|
   double victim_gain = 1.0;
