@@ -79,8 +79,13 @@ class Team : public simulator::SimulationListener {
     if (robot.navigator) {
       Navigator& navigator = *robot.navigator;
       if (slam_result) {
-        if (slam_result->loop_closed) {
+        // As the SLAM node sends them: novel segments with every scan, the whole fused map
+        // after a loop closure and every 5 s when a keyframe changed it (segment_map).
+        if (slam_result->keyframe) robot.map_changed = true;
+        if (slam_result->loop_closed || (robot.map_changed && t - robot.last_map_s >= 5.0)) {
           navigator.SetWalls(AliveSegments(robot.slam->map()));
+          robot.map_changed = false;
+          robot.last_map_s = t;
         } else if (!slam_result->novel_segments.empty()) {
           std::vector<Segment2> added;
           for (const slam::Segment& s : slam_result->novel_segments) {
@@ -120,6 +125,8 @@ class Team : public simulator::SimulationListener {
     std::unique_ptr<FrontierExplorer> frontier;
     double pose_error = 0;
     int mode = -1;  // the field's last Mode
+    bool map_changed = false;
+    double last_map_s = -1e9;
     ForceBreakdown forces;
   };
   const simulator::Simulation& sim_;
