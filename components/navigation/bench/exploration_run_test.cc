@@ -98,7 +98,11 @@ TEST_P(ExplorersTest, TwoRobotsExploreTheTestRoomWithoutCollision) {
 INSTANTIATE_TEST_SUITE_P(
     Both, ExplorersTest,
     ::testing::Combine(::testing::Values(Explorer::kField, Explorer::kFrontier),
-                       ::testing::Values(PoseSource::kSlam, PoseSource::kTruth)));
+                       ::testing::Values(PoseSource::kSlam, PoseSource::kTruth)),
+    [](const auto& info) {
+      return std::string(std::get<0>(info.param) == Explorer::kField ? "Field" : "Frontier") +
+             (std::get<1>(info.param) == PoseSource::kSlam ? "Slam" : "Truth");
+    });
 
 }  // namespace
 }  // namespace saviour::navigation

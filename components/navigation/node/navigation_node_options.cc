@@ -27,6 +27,7 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("field.victim_gain", &f.victim_gain);
   b.Bind("field.victim_max_force", &f.victim_max_force);
   b.Bind("field.uncleared_gain", &f.uncleared_gain);
+  b.Bind("field.walls_max_total", &f.walls_max_total);
   b.Bind("field.access_gain", &f.access_gain);
   b.Bind("field.access_weak_dbm", &f.access_weak_dbm);
   b.Bind("field.access_cutoff_dbm", &f.access_cutoff_dbm);

@@ -39,6 +39,9 @@ ForceBreakdown ComputeForces(const FieldInputs& inputs, const PotentialFieldOpti
   for (const Vec2& point : inputs.obstacle_points) {
     forces.walls += RepulsiveForce(pose, point, options.walls, options);
   }
+  if (forces.walls.norm() > options.walls_max_total) {
+    forces.walls *= options.walls_max_total / forces.walls.norm();
+  }
   if (inputs.goal) {
     forces.goal =
         AttractiveForce(pose.position, *inputs.goal, options.goal_gain, options.goal_max_force);

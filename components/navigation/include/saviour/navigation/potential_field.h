@@ -54,6 +54,10 @@ struct PotentialFieldOptions {
   // 0 = the paper's plain field; 1 = an obstacle exactly beside the heading does not repel.
   double rotational_reduction = 0.6;
   double min_distance_m = 0.02;  // clearance floor, keeps 1/rho finite at contact
+  // Cap on the summed wall force (inf: the paper's plain sum). In a passage narrower than
+  // about twice rho0 every sector ahead pushes back and the sum out-pushes any attraction;
+  // with a cap the attraction can lead through and the safety layer keeps the clearance.
+  double walls_max_total = std::numeric_limits<double>::infinity();
 };
 
 // A teammate or the station as heard over the radio.
