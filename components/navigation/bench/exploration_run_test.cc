@@ -99,9 +99,9 @@ INSTANTIATE_TEST_SUITE_P(
     Both, ExplorersTest,
     ::testing::Combine(::testing::Values(Explorer::kField, Explorer::kFrontier),
                        ::testing::Values(PoseSource::kSlam, PoseSource::kTruth)),
-    [](const auto& info) {
-      return std::string(std::get<0>(info.param) == Explorer::kField ? "Field" : "Frontier") +
-             (std::get<1>(info.param) == PoseSource::kSlam ? "Slam" : "Truth");
+    [](const auto& param_info) {
+      return std::string(std::get<0>(param_info.param) == Explorer::kField ? "Field" : "Frontier") +
+             (std::get<1>(param_info.param) == PoseSource::kSlam ? "Slam" : "Truth");
     });
 
 }  // namespace
