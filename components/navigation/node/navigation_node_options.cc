@@ -62,6 +62,7 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("blocked_fraction", &o.blocked_fraction);
   b.Bind("blocked_step_rad", &o.blocked_step_rad);
   b.Bind("turn_hysteresis_rad", &o.turn_hysteresis_rad);
+  b.Bind("scan_memory_s", &o.scan_memory_s);
   if (Status s = b.Apply(parameters, "navigation"); !s.ok()) return s;
   if (o.max_speed_mps <= 0 || o.repeller_period_s <= 0 || o.obstacle_sectors < 4 ||
       o.field.walls.influence_m <= 0 || o.coverage.cell_m <= 0 || !(o.blocked_step_rad > 0)) {

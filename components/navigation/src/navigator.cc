@@ -11,6 +11,7 @@ Navigator::Navigator(NavigatorOptions options)
 
 void Navigator::SetPose(const Pose2& pose, double time_s) {
   pose_ = pose;
+  last_pose_time_ = time_s;
   progress_.emplace_back(time_s, pose.position);
   while (progress_.size() > 2 && progress_[1].first <= time_s - options_.stuck_window_s) {
     progress_.erase(progress_.begin());
@@ -31,6 +32,20 @@ void Navigator::SetScan(double angle_min, double angle_increment, const std::vec
     if (pose_) beams.push_back({pose_->yaw + angle, std::min(range, range_max), hit});
   }
   if (pose_) coverage_.AddScan(*pose_, beams);
+  if (options_.scan_memory_s > 0 && pose_) {
+    const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
+    std::vector<Vec2> world;
+    world.reserve(scan_points_.size());
+    for (const Vec2& p : scan_points_) {
+      world.push_back(pose_->position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()));
+    }
+    scan_memory_.emplace_back(last_pose_time_, std::move(world));
+    while (!scan_memory_.empty() &&
+           (scan_memory_.front().first < last_pose_time_ - options_.scan_memory_s ||
+            scan_memory_.front().first > last_pose_time_)) {
+      scan_memory_.erase(scan_memory_.begin());
+    }
+  }
 }
 
 void Navigator::AddWalls(const std::vector<Segment2>& segments) {
@@ -131,7 +146,17 @@ std::vector<Vec2> Navigator::ObstaclePoints() const {
   const int sectors = options_.obstacle_sectors;
   std::vector<double> nearest(sectors, std::numeric_limits<double>::infinity());
   std::vector<Vec2> chosen(sectors);
-  for (const Vec2& point : scan_points_) {
+  std::vector<Vec2> candidates = scan_points_;
+  if (options_.scan_memory_s > 0) {
+    const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
+    for (const auto& [time, world] : scan_memory_) {
+      for (const Vec2& w : world) {
+        const Vec2 d = w - pose_->position;
+        candidates.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+      }
+    }
+  }
+  for (const Vec2& point : candidates) {
     const double angle = std::atan2(point.y(), point.x());
     const int sector =
         std::clamp(static_cast<int>((angle + M_PI) / (2 * M_PI) * sectors), 0, sectors - 1);

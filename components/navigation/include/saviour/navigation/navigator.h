@@ -58,6 +58,10 @@ struct NavigatorOptions {
   double stuck_distance_m = 0.25;       // ... and must exceed this
   double escape_duration_s = 3.0;
   int obstacle_sectors = 24;  // the live scan enters the field as one point per sector
+  // Returns of the scans in the last scan_memory_s (map frame) join the live scan in the
+  // field: the laser covers 180 degrees, so a wall the robot turns away from would otherwise
+  // stop repelling the moment it leaves the view, and the robot turns back to it. 0: off.
+  double scan_memory_s = 0;
   // When the safety layer cuts the field's speed below blocked_fraction, steer to the nearest
   // heading (in blocked_step_rad steps, up to 90 degrees either side) it lets the robot drive.
   bool blocked_steering = true;
@@ -120,6 +124,8 @@ class Navigator {
   Mode mode_before_escape_ = Mode::kExplore;  // what a finished escape returns to
   std::optional<Pose2> pose_;
   std::vector<Vec2> scan_points_;  // robot frame, valid returns only
+  std::vector<std::pair<double, std::vector<Vec2>>> scan_memory_;  // (time, map-frame returns)
+  double last_pose_time_ = 0;
   std::vector<Segment2> walls_;
   std::map<std::string, std::pair<Vec2, bool>> teammates_;
   std::map<std::string, Victim> victims_;
