@@ -7,6 +7,7 @@
 //
 // Prints one table row per (world, robots, explorer) and, with --csv, the same as CSV.
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -43,9 +44,11 @@ bool ApplyParameter(const std::string& assignment, ExplorationOptions* options,
   try {
     size_t used = 0;
     value = std::stod(assignment.substr(eq + 2), &used);
-    if (used != assignment.size() - eq - 2) throw std::invalid_argument("trailing");
+    if (used != assignment.size() - eq - 2 || !std::isfinite(value)) {
+      throw std::invalid_argument("trailing or not finite");
+    }
   } catch (const std::exception&) {
-    *error = "'" + name + "': not a number";
+    *error = "'" + name + "': not a finite number (for no cap use a large one, 1e12)";
     return false;
   }
   auto& n = options->navigator;
