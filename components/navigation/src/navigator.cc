@@ -11,6 +11,7 @@ Navigator::Navigator(NavigatorOptions options)
 
 void Navigator::SetPose(const Pose2& pose, double time_s) {
   pose_ = pose;
+  last_pose_time_ = time_s;
   progress_.emplace_back(time_s, pose.position);
   while (progress_.size() > 2 && progress_[1].first <= time_s - options_.stuck_window_s) {
     progress_.erase(progress_.begin());
@@ -31,6 +32,20 @@ void Navigator::SetScan(double angle_min, double angle_increment, const std::vec
     if (pose_) beams.push_back({pose_->yaw + angle, std::min(range, range_max), hit});
   }
   if (pose_) coverage_.AddScan(*pose_, beams);
+  if (options_.scan_memory_s > 0 && pose_) {
+    const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
+    std::vector<Vec2> world;
+    world.reserve(scan_points_.size());
+    for (const Vec2& p : scan_points_) {
+      world.push_back(pose_->position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()));
+    }
+    scan_memory_.emplace_back(last_pose_time_, std::move(world));
+    while (!scan_memory_.empty() &&
+           (scan_memory_.front().first < last_pose_time_ - options_.scan_memory_s ||
+            scan_memory_.front().first > last_pose_time_)) {
+      scan_memory_.erase(scan_memory_.begin());
+    }
+  }
 }
 
 void Navigator::AddWalls(const std::vector<Segment2>& segments) {
@@ -131,7 +146,17 @@ std::vector<Vec2> Navigator::ObstaclePoints() const {
   const int sectors = options_.obstacle_sectors;
   std::vector<double> nearest(sectors, std::numeric_limits<double>::infinity());
   std::vector<Vec2> chosen(sectors);
-  for (const Vec2& point : scan_points_) {
+  std::vector<Vec2> candidates = scan_points_;
+  if (options_.scan_memory_s > 0) {
+    const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
+    for (const auto& [time, world] : scan_memory_) {
+      for (const Vec2& w : world) {
+        const Vec2 d = w - pose_->position;
+        candidates.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+      }
+    }
+  }
+  for (const Vec2& point : candidates) {
     const double angle = std::atan2(point.y(), point.x());
     const int sector =
         std::clamp(static_cast<int>((angle + M_PI) / (2 * M_PI) * sectors), 0, sectors - 1);
@@ -249,12 +274,48 @@ NavigationOutput Navigator::FollowField(NavigationOutput output) {
   } else {
     const double error = WrapAngle(std::atan2(total.y(), total.x()) - pose_->yaw);
     angular = std::clamp(options_.turn_gain * error, -options_.max_turn_rps, options_.max_turn_rps);
+    // A force nearly behind flips the sign of the error from one update to the next (and the
+    // rotational field turns the force with the robot): keep turning the way it was turning.
+    if (std::abs(error) > options_.turn_hysteresis_rad && last_turn_sign_ != 0) {
+      angular = last_turn_sign_ * options_.max_turn_rps;
+    }
     const double alignment = std::max(0.0, std::cos(error));
     linear = options_.max_speed_mps * alignment * alignment *
              std::min(1.0, total.norm() / options_.force_for_full_speed);
   }
   output.linear_mps = LimitSpeed(linear, angular, scan_points_, options_.safety);
   output.safety_limited = output.linear_mps < linear - 1e-9;
+  if (output.safety_limited && options_.blocked_steering &&
+      output.linear_mps < options_.blocked_fraction * linear) {
+    // The field points into what the safety layer forbids (a wall grazed at a door jamb, the
+    // inside of a trap): a deadlock if the robot only turns by the small heading error.
+    // Steer to the nearest heading, either side of the field's, that is free to drive.
+    const double error = WrapAngle(std::atan2(total.y(), total.x()) - pose_->yaw);
+    const double speed = std::max(linear, 0.2);
+    std::vector<Vec2> rotated(scan_points_.size());
+    for (int k = 1; k * options_.blocked_step_rad <= M_PI / 2 + 1e-9; ++k) {
+      bool found = false;
+      for (double sign : {1.0, -1.0}) {
+        const double heading = WrapAngle(error + sign * k * options_.blocked_step_rad);
+        const double c = std::cos(heading), s = std::sin(heading);
+        for (size_t i = 0; i < scan_points_.size(); ++i) {
+          const Vec2& p = scan_points_[i];
+          rotated[i] = Vec2(c * p.x() + s * p.y(), -s * p.x() + c * p.y());
+        }
+        if (LimitSpeed(speed, 0, rotated, options_.safety) >= 0.5 * speed) {
+          angular = std::clamp(options_.turn_gain * heading, -options_.max_turn_rps,
+                               options_.max_turn_rps);
+          const double alignment = std::max(0.0, std::cos(heading));
+          output.linear_mps =
+              LimitSpeed(speed * alignment * alignment, angular, scan_points_, options_.safety);
+          found = true;
+          break;
+        }
+      }
+      if (found) break;
+    }
+  }
+  if (std::abs(angular) > 0.1) last_turn_sign_ = angular > 0 ? 1 : -1;
   output.angular_rps = angular;
   return output;
 }
