@@ -16,6 +16,7 @@ arguments:
   domain_base: 10
   air_domain: {default: "$(eval $(arg domain_base) + 9)", description: "DDS domain of the radio"}
   air_loss: {default: 0, description: "extra loss per radio hop, 0..0.99 (on top of the propagation model)"}
+  air_bandwidth: {default: 200000, description: "radio bandwidth per link, bytes/s"}
   station_dds: {default: fastdds, description: DDS vendor of the simulator and station}
   robot_dds: {default: fastdds, description: DDS vendor of every robot's components}
   real_time_factor: 1
@@ -43,7 +44,8 @@ components:
   - name: station_routing
     executable: saviour-routing
     args: [node, --id, station, --team, $(team), --air-domain, $(arg air_domain),
-           --air-loss, $(arg air_loss), --seed, $(arg seed), --use-sim-time]
+           --air-loss, $(arg air_loss), --bandwidth, $(arg air_bandwidth), --seed, $(arg seed),
+           --use-sim-time]
     domain: $(arg domain_base)
     dds: $(arg station_dds)
     wait_for: [{topic: /clock}]
@@ -56,7 +58,8 @@ robot_template:
     - name: routing
       executable: saviour-routing
       args: [node, --id, $(robot), --team, $(team), --air-domain, $(arg air_domain),
-             --air-loss, $(arg air_loss), --seed, $(arg seed), --use-sim-time]
+             --air-loss, $(arg air_loss), --bandwidth, $(arg air_bandwidth), --seed, $(arg seed),
+             --use-sim-time]
       domain: $(eval $(arg domain_base) + $(index))
       wait_for: [{topic: /clock}]
       respawn: true
