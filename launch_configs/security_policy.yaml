@@ -9,8 +9,9 @@
 # any characters (DDS Security's fnmatch rule). What an enclave does not list it may not do.
 version: 1
 
-# The domain ids the grants cover (a mission's onboard, station and air domains).
-domains: {min: 0, max: 232}
+# The domain ids the grants cover (a mission's onboard, station and air domains); at most
+# 230, the largest id Cyclone's governance parser accepts.
+domains: {min: 0, max: 230}
 
 # Protection for every topic (OMG DDS Security 1.1 governance): NONE, SIGN or ENCRYPT.
 governance:

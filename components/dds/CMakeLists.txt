@@ -33,8 +33,20 @@ saviour_library(saviour_dds
     cyclonedds/cyclone_serdata.cc
     cyclonedds/cyclonedds_backend.cc
     ${CMAKE_CURRENT_BINARY_DIR}/builtin_qos.cc
-  DEPS fastrtps CycloneDDS::ddsc
+  DEPS fastrtps CycloneDDS::ddsc saviour_security
   PUBLIC_DEPS saviour_dds_api saviour_msgs yaml-cpp fmt::fmt Threads::Threads)
+# Cyclone's DDS Security plugins: Debian ships them beside libddsc, in a folder of their own
+# that is not on the loader's path, so the backend names them by full path.
+find_path(CYCLONEDDS_SECURITY_DIR libdds_security_auth.so
+          PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/libddsc0debian
+                /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE} /usr/local/lib)
+if(NOT CYCLONEDDS_SECURITY_DIR)
+  message(WARNING "Cyclone DDS security plugins (libdds_security_auth.so) not found: "
+                  "secured Cyclone participants will fail to start")
+  set(CYCLONEDDS_SECURITY_DIR "")
+endif()
+set_source_files_properties(cyclonedds/cyclonedds_backend.cc PROPERTIES COMPILE_DEFINITIONS
+                            SAVIOUR_CYCLONEDDS_SECURITY_DIR="${CYCLONEDDS_SECURITY_DIR}")
 
 # Run-time type lookup for tools.
 saviour_library(saviour_dds_registry

@@ -73,6 +73,30 @@ dds_qos_t* MakeQos(const QosProfile& profile) {
   return qos;
 }
 
+// The standard DDS Security plugins Cyclone ships as libdds_security_{auth,ac,crypto}.
+void AddSecurityProperties(const SecurityFiles& files, dds_qos_t* qos) {
+  const std::string dir = SAVIOUR_CYCLONEDDS_SECURITY_DIR;
+  auto library = [&](const char* plugin, const char* file, const char* init, const char* fini) {
+    const std::string prefix = std::string("dds.sec.") + plugin + ".library.";
+    const std::string path = dir.empty() ? file : dir + "/lib" + file + ".so";
+    dds_qset_prop(qos, (prefix + "path").c_str(), path.c_str());
+    dds_qset_prop(qos, (prefix + "init").c_str(), init);
+    dds_qset_prop(qos, (prefix + "finalize").c_str(), fini);
+  };
+  auto file = [&](const char* name, const std::string& path) {
+    dds_qset_prop(qos, name, ("file:" + path).c_str());
+  };
+  library("auth", "dds_security_auth", "init_authentication", "finalize_authentication");
+  library("crypto", "dds_security_crypto", "init_crypto", "finalize_crypto");
+  library("access", "dds_security_ac", "init_access_control", "finalize_access_control");
+  file("dds.sec.auth.identity_ca", files.identity_ca);
+  file("dds.sec.auth.identity_certificate", files.certificate);
+  file("dds.sec.auth.private_key", files.private_key);
+  file("dds.sec.access.permissions_ca", files.permissions_ca);
+  file("dds.sec.access.governance", files.governance);
+  file("dds.sec.access.permissions", files.permissions);
+}
+
 void CopyGuid(const dds_guid_t& guid, std::array<uint8_t, 16>* out) {
   std::memcpy(out->data(), guid.v, 16);
 }
@@ -202,12 +226,14 @@ class CycloneParticipant : public Participant {
   Status Init(const ParticipantOptions& options) {
     dds_qos_t* qos = dds_create_qos();
     dds_qset_entity_name(qos, options.name.empty() ? "saviour" : options.name.c_str());
+    if (options.security) AddSecurityProperties(*options.security, qos);
     participant_ =
         dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), qos, nullptr);
     dds_delete_qos(qos);
     if (participant_ < 0) {
       return Status::Error(Error("Cyclone DDS could not create a participant in domain " +
-                                     std::to_string(options.domain_id),
+                                     std::to_string(options.domain_id) +
+                                     (options.security ? " with DDS Security" : ""),
                                  participant_));
     }
     if (on_discovery_) {
@@ -335,7 +361,8 @@ class CycloneParticipant : public Participant {
       if (n <= 0) break;
       for (int i = 0; i < n; ++i) {
         const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-        DiscoveredEndpoint e{kind};
+        DiscoveredEndpoint e{};
+        e.kind = kind;
         e.alive = infos[i].instance_state == DDS_ALIVE_INSTANCE_STATE;
         CopyGuid(ep->key, &e.guid);
         if (infos[i].valid_data) {

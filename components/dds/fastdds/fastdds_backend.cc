@@ -147,6 +147,25 @@ void ApplyRepresentation(fdds::DataRepresentationQosPolicy* representation) {
   representation->m_value.push_back(fdds::XCDR_DATA_REPRESENTATION);
 }
 
+// The standard DDS Security plugins built into Fast DDS (Debian builds it with security).
+void AddSecurityProperties(const SecurityFiles& files, fdds::DomainParticipantQos* qos) {
+  auto& properties = qos->properties().properties();
+  auto set = [&](const std::string& name, const std::string& value) {
+    properties.emplace_back(name, value);
+  };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  set("dds.sec.auth.plugin", "builtin.PKI-DH");
+  set(auth + "identity_ca", "file://" + files.identity_ca);
+  set(auth + "identity_certificate", "file://" + files.certificate);
+  set(auth + "private_key", "file://" + files.private_key);
+  set("dds.sec.access.plugin", "builtin.Access-Permissions");
+  set(access + "permissions_ca", "file://" + files.permissions_ca);
+  set(access + "governance", "file://" + files.governance);
+  set(access + "permissions", "file://" + files.permissions);
+  set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
 class FastDdsParticipant;
 
 // A Topic is shared by every endpoint of one participant on the same name.
@@ -269,7 +288,8 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
   void on_publisher_discovery(fdds::DomainParticipant*,
                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
-    DiscoveredEndpoint e{DiscoveredEndpoint::Kind::kWriter};
+    DiscoveredEndpoint e{};
+    e.kind = DiscoveredEndpoint::Kind::kWriter;
     e.alive = info.status != Status::REMOVED_WRITER;
     e.topic_name = info.info.topicName().to_string();
     e.type_name = info.info.typeName().to_string();
@@ -281,7 +301,8 @@ class DiscoveryListener : public fdds::DomainParticipantListener {
   void on_subscriber_discovery(fdds::DomainParticipant*,
                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override {
     using Status = eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERY_STATUS;
-    DiscoveredEndpoint e{DiscoveredEndpoint::Kind::kReader};
+    DiscoveredEndpoint e{};
+    e.kind = DiscoveredEndpoint::Kind::kReader;
     e.alive = info.status != Status::REMOVED_READER;
     e.topic_name = info.info.topicName().to_string();
     e.type_name = info.info.typeName().to_string();
@@ -320,13 +341,15 @@ class FastDdsParticipant : public Participant {
     // discovery servers, static peers) applies to every Saviour process.
     factory->get_default_participant_qos(qos);
     qos.name(options.name.empty() ? "saviour" : options.name);
+    if (options.security) AddSecurityProperties(*options.security, &qos);
     participant_ =
         factory->create_participant(options.domain_id, qos, listener_.get(),
                                     fdds::StatusMask::none());  // discovery callbacks only
     if (participant_ == nullptr) {
       return Status::Error("Fast DDS could not create a participant in domain " +
                            std::to_string(options.domain_id) +
-                           " (domain ids must be 0..232; see the log above)");
+                           (options.security ? " with DDS Security"
+                                             : " (domain ids must be 0..232; see the log above)"));
     }
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -1,10 +1,13 @@
 #include "saviour/dds/node.h"
 
 #include <cstdlib>
+#include <ctime>
+#include <filesystem>
 
 #include "rosgraph_msgs/msg/Clock.h"
 #include "saviour/dds/generated_types.h"
 #include "saviour/dds/names.h"
+#include "saviour/security/keystore.h"
 
 namespace saviour::dds {
 
@@ -63,6 +66,10 @@ Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOp
     } else if (arg == "-p" || arg == "--param") {
       s = value(&v);
       assignments.push_back(v);
+    } else if (arg == "--keystore") {
+      s = value(&options.keystore);
+    } else if (arg == "--enclave") {
+      s = value(&options.enclave);
     } else if (arg == "--use-sim-time") {
       options.use_sim_time = true;
     } else if (arg == "--log-level") {
@@ -74,7 +81,7 @@ Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOp
     } else {
       s = Status::Error("unknown argument '" + arg +
                         "' (node arguments: --name --namespace --domain --dds --qos-file "
-                        "--params-file -p name:=value --use-sim-time --log-level)");
+                        "--params-file -p name:=value --use-sim-time --log-level --keystore --enclave)");
     }
     if (!s.ok()) return s;
   }
@@ -135,8 +142,23 @@ Status Node::Init() {
   participant_options.name =
       options_.namespace_ == "/" ? options_.name : options_.namespace_ + "/" + options_.name;
   participant_options.on_discovery = options_.on_discovery;
+  if (Status s = ResolveSecurity(&participant_options); !s.ok()) return s;
   auto participant = backend_->CreateParticipant(participant_options);
-  if (!participant.ok()) return participant.status();
+  if (!participant.ok()) {
+    if (security_enclave_.empty()) return participant.status();
+    // The vendor's own log says what its plugins refused, in its words; say it in ours.
+    const Status diagnosis = security::DiagnoseEnclave(security_keystore_, security_enclave_,
+                                                       static_cast<int64_t>(std::time(nullptr)));
+    return Status::Error(participant.status().message() + "; DDS Security refused enclave " +
+                         security_enclave_ + ": " +
+                         (diagnosis.ok() ? "the keystore " + security_keystore_ +
+                                               " checks out, so see the vendor's log above"
+                                         : diagnosis.message()));
+  }
+  if (!security_enclave_.empty()) {
+    logger_.Debug("DDS Security on: enclave {} of keystore {}", security_enclave_,
+                  security_keystore_);
+  }
   participant_ = std::move(participant).value();
 
   own_executor_ = std::make_unique<Executor>();
@@ -157,6 +179,41 @@ Status Node::Init() {
     if (!clock.ok()) return clock.status();
     clock_subscription_ = clock.value();
   }
+  return Status();
+}
+
+Status Node::ResolveSecurity(ParticipantOptions* participant) {
+  std::string keystore = options_.keystore;
+  if (keystore.empty() && std::getenv("SAVIOUR_KEYSTORE")) keystore = std::getenv("SAVIOUR_KEYSTORE");
+  if (keystore.empty()) return Status();  // security off
+  std::string enclave = options_.enclave;
+  if (enclave.empty() && std::getenv("SAVIOUR_ENCLAVE")) enclave = std::getenv("SAVIOUR_ENCLAVE");
+  if (enclave.empty()) {
+    enclave = options_.namespace_ == "/" ? "/" + options_.name
+                                         : options_.namespace_ + "/" + options_.name;
+  }
+  if (!security::IsValidEnclaveName(enclave)) {
+    return Status::Error("enclave '" + enclave + "' is not a valid name (e.g. /robot1/navigation)");
+  }
+  std::error_code ec;
+  const std::string absolute = std::filesystem::absolute(keystore, ec).lexically_normal().string();
+  const security::EnclaveFiles files = security::FilesOf(absolute, enclave);
+  if (!std::filesystem::is_directory(files.folder)) {
+    return Status::Error("security is on (keystore " + keystore + ") but enclave " + enclave +
+                         " is not in it: run `saviour keystore add " + keystore + " " + enclave +
+                         "`");
+  }
+  SecurityFiles security;
+  security.enclave = enclave;
+  security.identity_ca = files.identity_ca;
+  security.certificate = files.certificate;
+  security.private_key = files.private_key;
+  security.permissions_ca = files.permissions_ca;
+  security.governance = files.governance;
+  security.permissions = files.permissions;
+  participant->security = security;
+  security_enclave_ = enclave;
+  security_keystore_ = absolute;
   return Status();
 }
 
@@ -196,7 +253,7 @@ Status Node::AttachWriter(GenericPublisher* publisher, const std::string& topic,
   publisher->counters_ = std::make_shared<EndpointCounters>();
   auto writer = participant_->CreateWriter(DdsName(publisher->topic_), type, qos,
                                            EventSink(publisher->topic_, publisher->counters_));
-  if (!writer.ok()) return writer.status();
+  if (!writer.ok()) return SecurityHint(writer.status(), "publish", publisher->topic_);
   publisher->writer_ = std::move(writer).value();
   return Status();
 }
@@ -240,6 +297,14 @@ EventCallback Node::EventSink(const std::string& topic,
   };
 }
 
+Status Node::SecurityHint(const Status& refused, const char* verb,
+                          const std::string& topic) const {
+  if (security_enclave_.empty()) return refused;
+  return Status::Error(refused.message() + " (DDS Security is on: the permissions of enclave " +
+                       security_enclave_ + " in " + security_keystore_ + " may not let it " +
+                       verb + " " + topic + "; see its permissions.xml)");
+}
+
 Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription, const std::string& topic,
                     const QosSpec& spec, const SubscriptionOptions& options) {
   QosProfile qos;
@@ -265,7 +330,7 @@ Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription, const
   auto reader = participant_->CreateReader(
       DdsName(subscription->topic_), subscription->type_, qos, std::move(on_data),
       EventSink(subscription->topic_, subscription->counters_));
-  if (!reader.ok()) return reader.status();
+  if (!reader.ok()) return SecurityHint(reader.status(), "subscribe to", subscription->topic_);
   subscription->reader_ = std::move(reader).value();
   return Status();
 }

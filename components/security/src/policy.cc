@@ -125,8 +125,8 @@ Result<SecurityPolicy> SecurityPolicy::Parse(const std::string& yaml, const std:
     if (const YAML::Node domains = root["domains"]) {
       g.domain_min = domains["min"].as<int>(g.domain_min);
       g.domain_max = domains["max"].as<int>(g.domain_max);
-      if (g.domain_min < 0 || g.domain_max > 232 || g.domain_min > g.domain_max) {
-        return Status::Error(origin + ": domains must satisfy 0 <= min <= max <= 232");
+      if (g.domain_min < 0 || g.domain_max > 230 || g.domain_min > g.domain_max) {
+        return Status::Error(origin + ": domains must satisfy 0 <= min <= max <= 230 (Cyclone refuses larger ids)");
       }
     }
     if (const YAML::Node gov = root["governance"]) {

@@ -78,7 +78,7 @@ TEST(SecurityPolicyTest, MalformedPoliciesAreRejectedWithTheReason) {
            Case{"enclaves: {/a: {publish: x}}", "expected a list"},
            Case{"enclaves: {/a: {publish: [cmd_vel]}}", "absolute ROS name"},
            Case{"governance: {data_protection: MAYBE}\nenclaves: {/a: {}}", "NONE, SIGN or"},
-           Case{"domains: {min: 5, max: 300}\nenclaves: {/a: {}}", "0 <= min <= max <= 232"},
+           Case{"domains: {min: 5, max: 300}\nenclaves: {/a: {}}", "0 <= min <= max <= 230"},
            Case{"enclaves: {/a: {publish: [/x}", "test"},
        }) {
     auto policy = SecurityPolicy::Parse(c.yaml, "test");

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -88,9 +89,20 @@ class Participant {
   virtual int domain_id() const = 0;
 };
 
+// The DDS Security files of one enclave (an identity of a keystore, docs/SECURITY.md), as
+// absolute paths. With these a participant authenticates (PKI-DH), applies access control
+// (signed governance and permissions) and encrypts (AES-GCM-GMAC) with the standard plugins.
+struct SecurityFiles {
+  std::string enclave;  // "/robot1/navigation", for messages
+  std::string identity_ca, certificate, private_key;
+  std::string permissions_ca, governance, permissions;
+};
+
 struct ParticipantOptions {
   int domain_id = 0;
   std::string name;
+  // Unset: security off (the participant neither authenticates nor encrypts).
+  std::optional<SecurityFiles> security;
   // Called for every endpoint discovered (and again when it disappears). Optional.
   std::function<void(const DiscoveredEndpoint&)> on_discovery;
 };

@@ -33,13 +33,18 @@ struct NodeOptions {
   Parameters parameters;
   bool use_sim_time = false;  // timers and Now() follow /clock
   std::optional<LogLevel> log_level;
+  // DDS Security (docs/SECURITY.md): the keystore folder ("" = $SAVIOUR_KEYSTORE; neither set =
+  // security off) and the enclave in it ("" = $SAVIOUR_ENCLAVE, else the node's full name,
+  // e.g. /robot1/navigation).
+  std::string keystore;
+  std::string enclave;
   // Called on a backend thread for every endpoint discovered in the domain (tools).
   std::function<void(const DiscoveredEndpoint&)> on_discovery;
 };
 
 // Parses the standard node arguments: --name N --namespace NS --domain D --dds VENDOR
 // --qos-file F --params-file F (repeatable) -p name:=value (repeatable) --use-sim-time
-// --log-level L. Unknown arguments are an error. `defaults` provides the name and fallbacks;
+// --log-level L --keystore DIR --enclave NAME. Unknown arguments are an error. `defaults` provides the name and fallbacks;
 // $SAVIOUR_DOMAIN_ID and $SAVIOUR_NAMESPACE (set by `saviour launch`) come before the arguments.
 Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOptions defaults);
 // The same for the arguments a command-line parser left over (CLI11's remaining()).
@@ -183,6 +188,8 @@ class Node {
   // The node's time in ns since the Unix epoch: wall time, or the last /clock with sim time.
   int64_t NowNs() const;
   bool use_sim_time() const { return options_.use_sim_time; }
+  // The enclave this node's participant authenticates as; empty when security is off.
+  const std::string& enclave() const { return security_enclave_; }
 
   // Parameter lookup that logs and returns `fallback` on a bad value.
   template <class T>
@@ -244,6 +251,10 @@ class Node {
   Status AttachWriter(GenericPublisher* publisher, const std::string& topic,
                       const TypeSupport& type, const QosSpec& qos);
   static std::string DdsName(const std::string& ros_topic);
+  // Fills the participant's security files from the keystore and enclave, if security is on.
+  Status ResolveSecurity(ParticipantOptions* participant);
+  // `refused` with a pointer to the permissions when security may be why.
+  Status SecurityHint(const Status& refused, const char* verb, const std::string& topic) const;
   EventCallback EventSink(const std::string& topic, std::shared_ptr<EndpointCounters> counters);
   // Runs timers that are due; returns the wall-clock time of the next deadline (or max).
   std::chrono::steady_clock::time_point RunDueTimers();
@@ -261,6 +272,8 @@ class Node {
   std::vector<std::weak_ptr<Timer>> timers_;
   std::atomic<int64_t> sim_time_ns_{0};
   std::shared_ptr<void> clock_subscription_;
+  std::string security_enclave_;
+  std::string security_keystore_;
 };
 
 }  // namespace saviour::dds

@@ -17,7 +17,7 @@ const char* ProtectionName(Protection protection);  // "NONE", "SIGN", "ENCRYPT"
 
 struct GovernanceOptions {
   int domain_min = 0;
-  int domain_max = 232;
+  int domain_max = 230;  // Cyclone refuses governance with ids above 230
   bool allow_unauthenticated_participants = false;
   bool enable_join_access_control = true;
   Protection rtps = Protection::kSign;
