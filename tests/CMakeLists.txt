@@ -123,3 +123,8 @@ saviour_test(mission_launch_test SRCS mission/mission_launch_test.cc
   DEPS saviour_test_support TIMEOUT 300)
 add_dependencies(mission_launch_test saviour-launch saviour-sim saviour-slam saviour-navigation
                  saviour-victims saviour)
+
+# DDS Security with real processes (docs/SECURITY.md): domains 33-40 and 42-44.
+saviour_test(security_process_test SRCS security/security_process_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 600)
+add_dependencies(security_process_test dds_peer saviour saviour-keystore saviour-sim)

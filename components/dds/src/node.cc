@@ -79,9 +79,10 @@ Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOp
         s = Status::Error("--log-level '" + v + "': expected debug, info, warn or error");
       }
     } else {
-      s = Status::Error("unknown argument '" + arg +
-                        "' (node arguments: --name --namespace --domain --dds --qos-file "
-                        "--params-file -p name:=value --use-sim-time --log-level --keystore --enclave)");
+      s = Status::Error(
+          "unknown argument '" + arg +
+          "' (node arguments: --name --namespace --domain --dds --qos-file "
+          "--params-file -p name:=value --use-sim-time --log-level --keystore --enclave)");
     }
     if (!s.ok()) return s;
   }
@@ -184,7 +185,8 @@ Status Node::Init() {
 
 Status Node::ResolveSecurity(ParticipantOptions* participant) {
   std::string keystore = options_.keystore;
-  if (keystore.empty() && std::getenv("SAVIOUR_KEYSTORE")) keystore = std::getenv("SAVIOUR_KEYSTORE");
+  if (keystore.empty() && std::getenv("SAVIOUR_KEYSTORE"))
+    keystore = std::getenv("SAVIOUR_KEYSTORE");
   if (keystore.empty()) return Status();  // security off
   std::string enclave = options_.enclave;
   if (enclave.empty() && std::getenv("SAVIOUR_ENCLAVE")) enclave = std::getenv("SAVIOUR_ENCLAVE");
@@ -297,12 +299,11 @@ EventCallback Node::EventSink(const std::string& topic,
   };
 }
 
-Status Node::SecurityHint(const Status& refused, const char* verb,
-                          const std::string& topic) const {
+Status Node::SecurityHint(const Status& refused, const char* verb, const std::string& topic) const {
   if (security_enclave_.empty()) return refused;
   return Status::Error(refused.message() + " (DDS Security is on: the permissions of enclave " +
-                       security_enclave_ + " in " + security_keystore_ + " may not let it " +
-                       verb + " " + topic + "; see its permissions.xml)");
+                       security_enclave_ + " in " + security_keystore_ + " may not let it " + verb +
+                       " " + topic + "; see its permissions.xml)");
 }
 
 Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription, const std::string& topic,

@@ -64,8 +64,8 @@ std::string GovernanceXml(const GovernanceOptions& g) {
          "omg_shared_ca_governance.xsd\">\n"
       << "  <domain_access_rules>\n    <domain_rule>\n";
   Domains(out, g, "      ");
-  out << "      <allow_unauthenticated_participants>"
-      << Bool(g.allow_unauthenticated_participants) << "</allow_unauthenticated_participants>\n"
+  out << "      <allow_unauthenticated_participants>" << Bool(g.allow_unauthenticated_participants)
+      << "</allow_unauthenticated_participants>\n"
       << "      <enable_join_access_control>" << Bool(g.enable_join_access_control)
       << "</enable_join_access_control>\n"
       << "      <discovery_protection_kind>" << ProtectionName(g.discovery)
@@ -83,16 +83,14 @@ std::string GovernanceXml(const GovernanceOptions& g) {
       << "          <enable_write_access_control>true</enable_write_access_control>\n"
       << "          <metadata_protection_kind>" << ProtectionName(g.metadata)
       << "</metadata_protection_kind>\n"
-      << "          <data_protection_kind>" << ProtectionName(g.data)
-      << "</data_protection_kind>\n"
+      << "          <data_protection_kind>" << ProtectionName(g.data) << "</data_protection_kind>\n"
       << "        </topic_rule>\n      </topic_access_rules>\n"
       << "    </domain_rule>\n  </domain_access_rules>\n</dds>\n";
   return out.str();
 }
 
 std::string PermissionsXml(const Grant& grant, const std::string& subject,
-                           const GovernanceOptions& g, int64_t not_before_s,
-                           int64_t not_after_s) {
+                           const GovernanceOptions& g, int64_t not_before_s, int64_t not_after_s) {
   std::ostringstream out;
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
       << "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "

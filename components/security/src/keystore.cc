@@ -150,8 +150,7 @@ Result<Cert> MakeCertificate(const std::string& subject_cn, EVP_PKEY* key, X509*
   X509_NAME_add_entry_by_txt(name, "O", MBSTRING_UTF8,
                              reinterpret_cast<const unsigned char*>(kOrganisation), -1, -1, 0);
   X509_NAME_add_entry_by_txt(name, "CN", MBSTRING_UTF8,
-                             reinterpret_cast<const unsigned char*>(subject_cn.c_str()), -1, -1,
-                             0);
+                             reinterpret_cast<const unsigned char*>(subject_cn.c_str()), -1, -1, 0);
   X509* signer = issuer != nullptr ? issuer : cert.get();
   X509_set_issuer_name(cert.get(), X509_get_subject_name(signer));
   AddExtension(cert.get(), signer, NID_basic_constraints,
@@ -192,7 +191,8 @@ Result<std::string> VerifySmime(const std::string& path, X509* ca) {
   X509_STORE_add_cert(store.get(), ca);
   Bio out(BIO_new(BIO_s_mem()));
   if (PKCS7_verify(p7.get(), nullptr, store.get(), content.get(), out.get(), PKCS7_TEXT) != 1) {
-    return Status::Error(path + ": the signature does not verify against the permissions CA "
+    return Status::Error(path +
+                         ": the signature does not verify against the permissions CA "
                          "(the document was changed after signing, or another CA signed it): " +
                          OpenSslError());
   }
@@ -229,7 +229,8 @@ bool KeystoreExists(const std::string& dir) {
 
 Status CreateKeystore(const std::string& dir, const KeystoreOptions& options) {
   if (KeystoreExists(dir)) {
-    return Status::Error(dir + " already holds a keystore (private/identity_ca.key.pem); "
+    return Status::Error(dir +
+                         " already holds a keystore (private/identity_ca.key.pem); "
                          "remove it first to start over");
   }
   const std::string yaml =
@@ -244,10 +245,10 @@ Status CreateKeystore(const std::string& dir, const KeystoreOptions& options) {
     const char* cert_path;
     const char* key_path;
   };
-  for (const Ca& ca : {Ca{"Saviour Identity CA", "public/identity_ca.cert.pem",
-                          "private/identity_ca.key.pem"},
-                       Ca{"Saviour Permissions CA", "public/permissions_ca.cert.pem",
-                          "private/permissions_ca.key.pem"}}) {
+  for (const Ca& ca :
+       {Ca{"Saviour Identity CA", "public/identity_ca.cert.pem", "private/identity_ca.key.pem"},
+        Ca{"Saviour Permissions CA", "public/permissions_ca.cert.pem",
+           "private/permissions_ca.key.pem"}}) {
     Key key = NewKey();
     if (!key) return Status::Error("cannot make an EC P-256 key: " + OpenSslError());
     auto cert = MakeCertificate(ca.cn, key.get(), nullptr, key.get(), true, not_before, not_after);
@@ -296,8 +297,8 @@ Status AddEnclave(const std::string& dir, const std::string& name, const Validit
   auto id_cert = LoadCert(Paths(dir, "public/identity_ca.cert.pem"));
   auto perm_key = LoadKey(Paths(dir, "private/permissions_ca.key.pem"));
   auto perm_cert = LoadCert(Paths(dir, "public/permissions_ca.cert.pem"));
-  for (const Status* s : {&id_key.status(), &id_cert.status(), &perm_key.status(),
-                          &perm_cert.status()}) {
+  for (const Status* s :
+       {&id_key.status(), &id_cert.status(), &perm_key.status(), &perm_cert.status()}) {
     if (!s->ok()) return *s;
   }
   int64_t not_before = 0, not_after = 0;
@@ -308,10 +309,9 @@ Status AddEnclave(const std::string& dir, const std::string& name, const Validit
                               not_before, not_after);
   if (!cert.ok()) return cert.status();
   const std::string subject = Rfc2253(X509_get_subject_name(cert.value().get()));
-  const std::string permissions = PermissionsXml(grant.value(), subject,
-                                                 policy.value().governance(), not_before, not_after);
-  auto signed_permissions =
-      SignSmime(permissions, perm_cert.value().get(), perm_key.value().get());
+  const std::string permissions =
+      PermissionsXml(grant.value(), subject, policy.value().governance(), not_before, not_after);
+  auto signed_permissions = SignSmime(permissions, perm_cert.value().get(), perm_key.value().get());
   if (!signed_permissions.ok()) return signed_permissions.status();
 
   const EnclaveFiles f = FilesOf(dir, name);
@@ -340,8 +340,8 @@ Status DiagnoseEnclave(const std::string& dir, const std::string& name, int64_t 
     return Status::Error(who + " does not exist: run `saviour keystore add " + dir + " " + name +
                          "`");
   }
-  for (const std::string* path : {&f.identity_ca, &f.certificate, &f.private_key,
-                                  &f.permissions_ca, &f.governance, &f.permissions}) {
+  for (const std::string* path : {&f.identity_ca, &f.certificate, &f.private_key, &f.permissions_ca,
+                                  &f.governance, &f.permissions}) {
     if (!fs::exists(*path)) return Status::Error(who + ": " + *path + " is missing");
   }
   auto cert = LoadCert(f.certificate);
@@ -366,10 +366,9 @@ Status DiagnoseEnclave(const std::string& dir, const std::string& name, int64_t 
   X509_STORE_CTX_init(ctx.get(), store.get(), cert.value().get(), nullptr);
   X509_STORE_CTX_set_time(ctx.get(), 0, now);
   if (X509_verify_cert(ctx.get()) != 1) {
-    return Status::Error(
-        who + ": the certificate does not verify against the identity CA: " +
-        X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())) +
-        " (it was changed, or issued by another keystore)");
+    return Status::Error(who + ": the certificate does not verify against the identity CA: " +
+                         X509_verify_cert_error_string(X509_STORE_CTX_get_error(ctx.get())) +
+                         " (it was changed, or issued by another keystore)");
   }
   auto perm_ca = LoadCert(f.permissions_ca);
   if (!perm_ca.ok()) return Status::Error(who + ": " + perm_ca.status().message());

@@ -35,7 +35,8 @@ bool MatchTemplate(const std::string& pattern, const std::string& name, std::str
   if (name.size() <= prefix.size() + suffix.size()) return false;
   if (name.compare(0, prefix.size(), prefix) != 0) return false;
   if (name.compare(name.size() - suffix.size(), suffix.size(), suffix) != 0) return false;
-  const std::string middle = name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
+  const std::string middle =
+      name.substr(prefix.size(), name.size() - prefix.size() - suffix.size());
   for (char c : middle) {
     if (!IsNameChar(c)) return false;
   }
@@ -126,7 +127,8 @@ Result<SecurityPolicy> SecurityPolicy::Parse(const std::string& yaml, const std:
       g.domain_min = domains["min"].as<int>(g.domain_min);
       g.domain_max = domains["max"].as<int>(g.domain_max);
       if (g.domain_min < 0 || g.domain_max > 230 || g.domain_min > g.domain_max) {
-        return Status::Error(origin + ": domains must satisfy 0 <= min <= max <= 230 (Cyclone refuses larger ids)");
+        return Status::Error(
+            origin + ": domains must satisfy 0 <= min <= max <= 230 (Cyclone refuses larger ids)");
       }
     }
     if (const YAML::Node gov = root["governance"]) {
@@ -138,11 +140,10 @@ Result<SecurityPolicy> SecurityPolicy::Parse(const std::string& yaml, const std:
         const char* key;
         Protection* out;
       };
-      for (const Field& f : {Field{"rtps_protection", &g.rtps},
-                             Field{"discovery_protection", &g.discovery},
-                             Field{"liveliness_protection", &g.liveliness},
-                             Field{"metadata_protection", &g.metadata},
-                             Field{"data_protection", &g.data}}) {
+      for (const Field& f :
+           {Field{"rtps_protection", &g.rtps}, Field{"discovery_protection", &g.discovery},
+            Field{"liveliness_protection", &g.liveliness},
+            Field{"metadata_protection", &g.metadata}, Field{"data_protection", &g.data}}) {
         auto p = ParseProtection(gov, f.key, *f.out, origin);
         if (!p.ok()) return p.status();
         *f.out = p.value();
@@ -208,7 +209,8 @@ Result<Grant> SecurityPolicy::GrantFor(const std::string& enclave) const {
   }
   Grant grant;
   grant.enclave = enclave;
-  for (const auto& topic : found->publish) grant.publish.push_back(DdsTopicName(Substitute(topic, robot)));
+  for (const auto& topic : found->publish)
+    grant.publish.push_back(DdsTopicName(Substitute(topic, robot)));
   for (const auto& topic : found->subscribe) {
     grant.subscribe.push_back(DdsTopicName(Substitute(topic, robot)));
   }

@@ -31,8 +31,8 @@ TEST(SecurityPolicyTest, OnlyARobotsOwnNavigationAndTheStationRoutingPublishItsC
   EXPECT_THAT(station.publish, Contains("rt/*/cmd_vel"));
   auto robot_routing = policy.GrantFor("/robot1/routing").value();
   EXPECT_THAT(robot_routing.publish, Not(Contains("rt/*/cmd_vel")));
-  for (const char* enclave : {"/robot1/slam", "/robot1/victims", "/sim", "/observer", "/launch",
-                              "/station/comstation"}) {
+  for (const char* enclave :
+       {"/robot1/slam", "/robot1/victims", "/sim", "/observer", "/launch", "/station/comstation"}) {
     auto grant = policy.GrantFor(enclave).value();
     for (const auto& topic : grant.publish) {
       EXPECT_NE(topic, "rt/robot1/cmd_vel") << enclave;
@@ -90,8 +90,7 @@ TEST(SecurityPolicyTest, MalformedPoliciesAreRejectedWithTheReason) {
 TEST(DocumentsTest, PermissionsNameTheSubjectTheTopicsAndDenyTheRest) {
   GovernanceOptions g;
   Grant grant{"/robot1/navigation", {"rt/robot1/cmd_vel"}, {"rt/robot1/scan", "rt/*/victims"}};
-  const std::string xml =
-      PermissionsXml(grant, "CN=/robot1/navigation,O=Saviour", g, 0, 86400);
+  const std::string xml = PermissionsXml(grant, "CN=/robot1/navigation,O=Saviour", g, 0, 86400);
   EXPECT_THAT(xml, HasSubstr("<subject_name>CN=/robot1/navigation,O=Saviour</subject_name>"));
   EXPECT_THAT(xml, HasSubstr("<not_before>1970-01-01T00:00:00Z</not_before>"));
   EXPECT_THAT(xml, HasSubstr("<not_after>1970-01-02T00:00:00Z</not_after>"));
@@ -102,9 +101,9 @@ TEST(DocumentsTest, PermissionsNameTheSubjectTheTopicsAndDenyTheRest) {
   const std::string governance = GovernanceXml(g);
   EXPECT_THAT(governance, HasSubstr("<rtps_protection_kind>SIGN</rtps_protection_kind>"));
   EXPECT_THAT(governance, HasSubstr("<data_protection_kind>ENCRYPT</data_protection_kind>"));
-  EXPECT_THAT(governance, HasSubstr(
-                              "<allow_unauthenticated_participants>false</allow_unauthenticated_"
-                              "participants>"));
+  EXPECT_THAT(governance,
+              HasSubstr("<allow_unauthenticated_participants>false</allow_unauthenticated_"
+                        "participants>"));
 }
 
 }  // namespace

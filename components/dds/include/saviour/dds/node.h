@@ -44,8 +44,9 @@ struct NodeOptions {
 
 // Parses the standard node arguments: --name N --namespace NS --domain D --dds VENDOR
 // --qos-file F --params-file F (repeatable) -p name:=value (repeatable) --use-sim-time
-// --log-level L --keystore DIR --enclave NAME. Unknown arguments are an error. `defaults` provides the name and fallbacks;
-// $SAVIOUR_DOMAIN_ID and $SAVIOUR_NAMESPACE (set by `saviour launch`) come before the arguments.
+// --log-level L --keystore DIR --enclave NAME. Unknown arguments are an error. `defaults` provides
+// the name and fallbacks; $SAVIOUR_DOMAIN_ID and $SAVIOUR_NAMESPACE (set by `saviour launch`) come
+// before the arguments.
 Result<NodeOptions> ParseNodeArguments(int argc, const char* const* argv, NodeOptions defaults);
 // The same for the arguments a command-line parser left over (CLI11's remaining()).
 Result<NodeOptions> ParseNodeArguments(const std::vector<std::string>& arguments,

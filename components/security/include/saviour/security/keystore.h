@@ -31,7 +31,7 @@ struct Validity {
 struct KeystoreOptions {
   std::string policy_yaml;  // "" = the built-in policy
   std::string policy_origin = "built-in policy";
-  Validity validity;        // of the CAs
+  Validity validity;  // of the CAs
 };
 
 // Creates the CAs, copies the policy in and signs the governance. Fails if DIR already holds

@@ -49,7 +49,7 @@ class SecurityPolicy {
 
  private:
   struct Rule {
-    std::string pattern;  // "/<robot>/navigation"
+    std::string pattern;                          // "/<robot>/navigation"
     std::vector<std::string> publish, subscribe;  // ROS names, may hold <robot> and *
   };
   GovernanceOptions governance_;

@@ -1,0 +1,322 @@
+// DDS Security with real processes (docs/SECURITY.md): a keystore made by `saviour keystore`,
+// dds_peer and the simulator as team members or intruders. Domains 33-40 and 42-44 only.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "subprocess.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using saviour::testing::RunProcess;
+using saviour::testing::Subprocess;
+
+const std::string kSaviour = std::string(SAVIOUR_BIN_DIR) + "/saviour";
+const std::string kPeer = std::string(SAVIOUR_TEST_BIN_DIR) + "/dds_peer";
+const std::string kWorlds = std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/worlds";
+
+std::string Read(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+nlohmann::json LastJsonLine(const std::string& out) {
+  const size_t start = out.rfind("\n{");
+  const size_t at = start == std::string::npos ? out.find('{') : start + 1;
+  if (at == std::string::npos) return nlohmann::json::object();
+  const std::string line = out.substr(at);
+  return nlohmann::json::parse(line.substr(0, line.find('\n')));
+}
+
+// Keystores shared by the suite: the team's, a copy with one tampered enclave, and a rogue one
+// (another CA issuing the same names).
+class SecurityProcessTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = (fs::temp_directory_path() / ("saviour_security_test_" + std::to_string(getpid())))
+                .string();
+    fs::remove_all(root_);
+    fs::create_directories(root_);
+    Run({kSaviour, "keystore", "create", Team()});
+    Run({kSaviour, "keystore", "add", Team(), "/robot1/navigation", "/robot2/navigation",
+         "/robot1/victims", "/observer", "/sim", "/station/operator", "/station/routing"});
+    // An identity whose certificate (and permissions) expired yesterday.
+    const std::time_t now = std::time(nullptr);
+    Run({kSaviour, "keystore", "add", Team(), "/robot1/slam", "--not-before", Utc(now - 10 * 86400),
+         "--not-after", Utc(now - 86400)});
+    // The same keystore with /robot1/navigation's permissions widened after signing.
+    fs::copy(Team(), Tampered(), fs::copy_options::recursive);
+    const std::string permissions = Tampered() + "/enclaves/robot1/navigation/permissions.p7s";
+    std::string text = Read(permissions);
+    const size_t at = text.find("rt/robot1/cmd_vel");
+    ASSERT_NE(at, std::string::npos);
+    text.replace(at, 17, "rt/*/cmd_vel_____");
+    std::ofstream(permissions, std::ios::trunc) << text;
+    Run({kSaviour, "keystore", "create", Rogue()});
+    Run({kSaviour, "keystore", "add", Rogue(), "/robot1/navigation", "/station/routing"});
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static void Run(const std::vector<std::string>& argv) {
+    auto result = RunProcess(argv, 60s);
+    ASSERT_EQ(result.exit_code, 0) << argv[2] << ": " << result.out << result.err;
+  }
+  static std::string Utc(std::time_t t) {
+    char text[32];
+    std::tm tm{};
+    gmtime_r(&t, &tm);
+    std::strftime(text, sizeof(text), "%Y-%m-%dT%H:%M:%SZ", &tm);
+    return text;
+  }
+  static std::string Team() { return root_ + "/team"; }
+  static std::string Tampered() { return root_ + "/tampered"; }
+  static std::string Rogue() { return root_ + "/rogue"; }
+
+  // dds_peer arguments for a secured (keystore non-empty) or plain participant.
+  static std::vector<std::string> Peer(std::vector<std::string> args, const std::string& vendor,
+                                       int domain, const std::string& keystore = "",
+                                       const std::string& enclave = "") {
+    std::vector<std::string> argv{kPeer};
+    argv.insert(argv.end(), args.begin(), args.end());
+    for (const std::string& a :
+         {std::string("--dds"), vendor, std::string("--domain"), std::to_string(domain)}) {
+      argv.push_back(a);
+    }
+    if (!keystore.empty()) {
+      for (const std::string& a :
+           {std::string("--keystore"), keystore, std::string("--enclave"), enclave}) {
+        argv.push_back(a);
+      }
+    }
+    return argv;
+  }
+  static std::vector<std::string> Sub(const std::string& topic, int expect, double timeout_s) {
+    return {"sub",
+            "--topic",
+            topic,
+            "--qos",
+            "events",
+            "--expect",
+            std::to_string(expect),
+            "--timeout",
+            std::to_string(timeout_s)};
+  }
+  static std::vector<std::string> Pub(const std::string& topic, int count, double linger_s) {
+    return {"pub",
+            "--topic",
+            topic,
+            "--qos",
+            "events",
+            "--count",
+            std::to_string(count),
+            "--linger",
+            std::to_string(linger_s),
+            "--wait-subscribers",
+            "1"};
+  }
+
+  // Runs a subscriber and a publisher; returns the subscriber's summary (stderr in *err).
+  static nlohmann::json Exchange(std::vector<std::string> sub_argv,
+                                 std::vector<std::string> pub_argv, std::string* err = nullptr) {
+    Subprocess sub(std::move(sub_argv));
+    EXPECT_TRUE(sub.WaitForOutput("subscribed", 30s)) << sub.err();
+    Subprocess pub(std::move(pub_argv));
+    const int code = sub.Wait(90s);
+    pub.Wait(60s);
+    if (err != nullptr) *err = "subscriber: " + sub.err() + "\npublisher: " + pub.err();
+    EXPECT_EQ(code, 0) << sub.err();
+    return LastJsonLine(sub.out());
+  }
+
+  static std::string root_;
+};
+std::string SecurityProcessTest::root_;
+
+TEST_F(SecurityProcessTest, SecuredPubSubDeliversOnFastDds) {
+  std::string err;
+  auto summary = Exchange(
+      Peer(Sub("/robot1/status", 5, 40), "fastdds", 33, Team(), "/robot2/navigation"),
+      Peer(Pub("/robot1/status", 5, 10), "fastdds", 33, Team(), "/robot1/navigation"), &err);
+  EXPECT_EQ(summary["received"], 5) << err;
+}
+
+TEST_F(SecurityProcessTest, SecuredPubSubDeliversOnCycloneDds) {
+  std::string err;
+  auto summary = Exchange(
+      Peer(Sub("/robot1/status", 5, 40), "cyclonedds", 34, Team(), "/robot2/navigation"),
+      Peer(Pub("/robot1/status", 5, 10), "cyclonedds", 34, Team(), "/robot1/navigation"), &err);
+  EXPECT_EQ(summary["received"], 5) << err;
+}
+
+// A participant without a certificate neither reaches the team nor hears it. Each run sends
+// a control sample to a second, plain subscriber, so "nothing arrived" is not a dead network.
+TEST_F(SecurityProcessTest, AParticipantWithoutACertificateIsIgnoredBothWays) {
+  for (const std::string vendor : {"fastdds", "cyclonedds"}) {
+    SCOPED_TRACE(vendor);
+    // Plain publisher -> secured subscriber (robot1's cmd_vel, as the simulator would read it).
+    Subprocess secured_sub(Peer(Sub("/robot1/cmd_vel", 1, 20), vendor, 35, Team(), "/sim"));
+    Subprocess plain_sub(Peer(Sub("/robot1/cmd_vel", 1, 30), vendor, 35));
+    ASSERT_TRUE(secured_sub.WaitForOutput("subscribed", 30s)) << secured_sub.err();
+    ASSERT_TRUE(plain_sub.WaitForOutput("subscribed", 30s)) << plain_sub.err();
+    Subprocess intruder(Peer(Pub("/robot1/cmd_vel", 20, 8), vendor, 35));
+    ASSERT_EQ(plain_sub.Wait(60s), 0);
+    ASSERT_EQ(secured_sub.Wait(60s), 0);
+    intruder.Wait(30s);
+    EXPECT_GE(LastJsonLine(plain_sub.out())["received"], 1) << "control: the network works";
+    EXPECT_EQ(LastJsonLine(secured_sub.out())["received"], 0) << secured_sub.err();
+
+    // Secured publisher of victim reports -> plain subscriber.
+    Subprocess snoop(Peer(Sub("/robot1/victims", 1, 15), vendor, 35));
+    ASSERT_TRUE(snoop.WaitForOutput("subscribed", 30s)) << snoop.err();
+    Subprocess reporter(Peer(Pub("/robot1/victims", 5, 8), vendor, 35, Team(), "/robot1/victims"));
+    ASSERT_EQ(snoop.Wait(60s), 0);
+    reporter.Wait(30s);
+    EXPECT_EQ(LastJsonLine(snoop.out())["received"], 0);
+  }
+}
+
+// Access control: the permissions decide which enclave may create which endpoint; the vendor
+// refuses locally, and our error names the enclave and the topic.
+TEST_F(SecurityProcessTest, OnlyPermittedEnclavesMayPublishCmdVelOrReadVictimReports) {
+  struct Case {
+    std::vector<std::string> args;
+    std::string enclave, verb;
+  };
+  const std::vector<Case> refused = {
+      {Pub("/robot1/cmd_vel", 1, 0), "/observer", "publish /robot1/cmd_vel"},
+      {Pub("/robot1/cmd_vel", 1, 0), "/robot2/navigation", "publish /robot1/cmd_vel"},
+      {Pub("/robot1/cmd_vel", 1, 0), "/robot1/victims", "publish /robot1/cmd_vel"},
+      {Sub("/robot1/victims", 1, 1), "/observer", "subscribe to /robot1/victims"},
+  };
+  for (const std::string vendor : {"fastdds", "cyclonedds"}) {
+    for (const Case& c : refused) {
+      SCOPED_TRACE(vendor + " " + c.enclave + " " + c.verb);
+      auto result = RunProcess(Peer(c.args, vendor, 36, Team(), c.enclave), 60s);
+      EXPECT_EQ(result.exit_code, 2) << result.out << result.err;
+      EXPECT_NE(result.err.find("the permissions of enclave " + c.enclave), std::string::npos)
+          << result.err;
+      EXPECT_NE(result.err.find(c.verb), std::string::npos) << result.err;
+    }
+  }
+  // The same topics for the enclaves the policy lets use them.
+  std::string err;
+  auto summary =
+      Exchange(Peer(Sub("/robot1/victims", 3, 40), "fastdds", 36, Team(), "/station/operator"),
+               Peer(Pub("/robot1/victims", 3, 10), "fastdds", 36, Team(), "/robot1/victims"), &err);
+  EXPECT_EQ(summary["received"], 3) << err;
+  summary = Exchange(Peer(Sub("/robot1/cmd_vel", 3, 40), "fastdds", 36, Team(), "/sim"),
+                     Peer(Pub("/robot1/cmd_vel", 3, 10), "fastdds", 36, Team(), "/station/routing"),
+                     &err);
+  EXPECT_EQ(summary["received"], 3) << err;
+}
+
+TEST_F(SecurityProcessTest, ExpiredAndTamperedIdentitiesAreRefusedWithAClearMessage) {
+  for (const std::string vendor : {"fastdds", "cyclonedds"}) {
+    SCOPED_TRACE(vendor);
+    auto expired =
+        RunProcess(Peer(Sub("/robot1/scan", 1, 1), vendor, 40, Team(), "/robot1/slam"), 60s);
+    EXPECT_EQ(expired.exit_code, 2) << expired.out;
+    EXPECT_NE(expired.err.find("DDS Security refused enclave /robot1/slam"), std::string::npos)
+        << expired.err;
+    EXPECT_NE(expired.err.find("the certificate expired on"), std::string::npos) << expired.err;
+
+    auto tampered = RunProcess(
+        Peer(Pub("/robot1/cmd_vel", 1, 0), vendor, 40, Tampered(), "/robot1/navigation"), 60s);
+    EXPECT_EQ(tampered.exit_code, 2) << tampered.out;
+    EXPECT_NE(tampered.err.find("DDS Security refused enclave /robot1/navigation"),
+              std::string::npos)
+        << tampered.err;
+    EXPECT_NE(tampered.err.find("permissions"), std::string::npos) << tampered.err;
+    EXPECT_NE(tampered.err.find("signature does not verify"), std::string::npos) << tampered.err;
+
+    auto missing =
+        RunProcess(Peer(Sub("/robot1/scan", 1, 1), vendor, 40, Team(), "/robot3/slam"), 60s);
+    EXPECT_EQ(missing.exit_code, 2);
+    EXPECT_NE(missing.err.find("saviour keystore add"), std::string::npos) << missing.err;
+  }
+}
+
+// Another CA's certificate for a team name: valid to its owner, rejected by the team.
+TEST_F(SecurityProcessTest, AnIdentityFromAnotherCaIsRejectedByTheTeam) {
+  for (const std::string vendor : {"fastdds", "cyclonedds"}) {
+    SCOPED_TRACE(vendor);
+    std::string err;
+    auto summary = Exchange(
+        Peer(Sub("/robot1/cmd_vel", 1, 10), vendor, 39, Team(), "/sim"),
+        Peer(Pub("/robot1/cmd_vel", 20, 10), vendor, 39, Rogue(), "/station/routing"), &err);
+    EXPECT_EQ(summary["received"], 0) << err;
+    EXPECT_EQ(summary["matched"], 0) << err;
+  }
+}
+
+// The simulator as a secured team member, robot1 with no navigation running: intruders try
+// to drive it, then the station's routing does.
+TEST_F(SecurityProcessTest, IntrudersCannotDriveASecuredRobotButTheStationCan) {
+  const std::string env = "SAVIOUR_KEYSTORE=" + Team();
+  Subprocess sim({"/usr/bin/env", env, "SAVIOUR_ENCLAVE=/sim", kSaviour, "sim", "run", "--world",
+                  kWorlds + "/test_room.yaml", "--domain-base", "37", "--duration", "300"});
+  ASSERT_TRUE(sim.WaitForOutput("running", 30s)) << sim.err();
+  auto robot_x = [&]() -> double {
+    auto echo = RunProcess(
+        {"/usr/bin/env", env, "SAVIOUR_ENCLAVE=/station/operator", kSaviour, "topic", "echo",
+         "/robot1/odom", "--domain", "38", "--count", "1", "--json", "--timeout", "30"},
+        60s);
+    EXPECT_EQ(echo.exit_code, 0) << echo.err;
+    if (echo.exit_code != 0) return -1;
+    return nlohmann::json::parse(
+               echo.out.substr(0, echo.out.find('\n')))["pose"]["pose"]["position"]["x"]
+        .get<double>();
+  };
+  const double start_x = robot_x();
+  const std::vector<std::string> drive = {kSaviour,
+                                          "topic",
+                                          "pub",
+                                          "/robot1/cmd_vel",
+                                          "geometry_msgs/msg/Twist",
+                                          "{linear: {x: 0.5}}",
+                                          "--qos",
+                                          "teleop",
+                                          "--rate",
+                                          "10",
+                                          "--count",
+                                          "30",
+                                          "--domain",
+                                          "38"};
+  auto as = [&](const std::string& enclave) {
+    std::vector<std::string> argv = {"/usr/bin/env", env, "SAVIOUR_ENCLAVE=" + enclave};
+    argv.insert(argv.end(), drive.begin(), drive.end());
+    return argv;
+  };
+  // No certificate: its samples go nowhere.
+  auto plain = RunProcess(drive, 60s);
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  // A guest and another robot's navigation: their permissions refuse the writer.
+  for (const char* enclave : {"/observer", "/robot2/navigation"}) {
+    auto refused = RunProcess(as(enclave), 60s);
+    EXPECT_NE(refused.exit_code, 0) << enclave;
+    EXPECT_NE(refused.err.find("the permissions of enclave " + std::string(enclave)),
+              std::string::npos)
+        << refused.err;
+  }
+  std::this_thread::sleep_for(1s);
+  const double after_intruders = robot_x();
+  EXPECT_NEAR(after_intruders, start_x, 0.01) << "an intruder moved the robot";
+  // The station's routing may drive it.
+  auto station = RunProcess(as("/station/routing"), 60s);
+  EXPECT_EQ(station.exit_code, 0) << station.err;
+  std::this_thread::sleep_for(1s);
+  EXPECT_GT(robot_x(), start_x + 0.3) << "the permitted driver did not move the robot";
+  sim.Signal(SIGINT);
+  sim.Wait(30s);
+}
+
+}  // namespace
