@@ -128,3 +128,8 @@ add_dependencies(mission_launch_test saviour-launch saviour-sim saviour-slam sav
 saviour_test(security_process_test SRCS security/security_process_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 600)
 add_dependencies(security_process_test dds_peer saviour saviour-keystore saviour-sim)
+# The same over UDP between two network namespaces, with a packet capture (root): subnets
+# 10.77.110-113, domain 44.
+saviour_test(security_wire_test SRCS security/security_wire_test.cc
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 300)
+add_dependencies(security_wire_test dds_peer saviour saviour-keystore)
