@@ -2,6 +2,7 @@
 # separate processes on real DDS. Run it with
 #
 #   build/bin/saviour launch launch_configs/mission.yaml [robots:=2] [world:=...] [robot_dds:=cyclonedds]
+#       [secure:=true]
 #
 # Robot k's onboard domain is domain_base + k, the station's is domain_base (docs/TOPICS.md).
 # Components join as they land (routing and the station: see the issues).
@@ -20,6 +21,12 @@ arguments:
   duration: {default: 0, description: "simulated seconds, then the mission ends (0 = until Ctrl-C)"}
   seed: 1
   navigation_mode: {default: explore, description: "explore (autonomous from the start) or idle"}
+  secure: {default: false, description: "DDS Security: each component authenticates with its own certificate, traffic is encrypted (docs/SECURITY.md)"}
+  keystore: {default: $(dir)/../keystore, description: "keystore folder for secure:=true (made on first use)"}
+
+# With secure:=true every component authenticates as its enclave (robot1/slam -> /robot1/slam)
+# of the keystore, which is created with launch_configs/security_policy.yaml if missing.
+security: {enabled: $(arg secure), keystore: $(arg keystore), create: true}
 
 components:
   - name: sim

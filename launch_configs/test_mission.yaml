@@ -4,6 +4,8 @@ arguments:
   domain_base: 90
   robot_dds: fastdds
   duration: 60
+  secure: false
+  keystore: $(dir)/../keystore
 components:
   - include: mission.yaml
     arguments:
@@ -15,3 +17,5 @@ components:
       robot_dds: $(arg robot_dds)
       real_time_factor: 2
       duration: $(arg duration)
+      secure: $(arg secure)
+      keystore: $(arg keystore)

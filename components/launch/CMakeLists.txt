@@ -5,7 +5,7 @@
 saviour_library(saviour_launch
   SRCS src/launch_file.cc src/network_config.cc src/substitution.cc src/supervisor.cc
   PUBLIC_DEPS saviour_dds_api
-  DEPS yaml-cpp)
+  DEPS yaml-cpp saviour_security)
 
 saviour_test(launch_unit_test
   SRCS src/launch_file_test.cc src/network_config_test.cc src/substitution_test.cc
@@ -14,4 +14,4 @@ saviour_test(launch_unit_test
 
 saviour_executable(saviour-launch
   SRCS tools/launch_main.cc tools/dds_topic_watcher.cc tools/shared_memory_cleanup.cc
-  DEPS saviour_launch saviour_dds CLI11::CLI11)
+  DEPS saviour_launch saviour_dds saviour_security CLI11::CLI11)

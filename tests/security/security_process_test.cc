@@ -319,4 +319,61 @@ TEST_F(SecurityProcessTest, IntrudersCannotDriveASecuredRobotButTheStationCan) {
   sim.Wait(30s);
 }
 
+// Fast DDS 2.9 <-> Cyclone DDS 0.10.2 with security: the link works only when Cyclone begins
+// the authentication handshake. When Fast DDS begins it, Cyclone rejects the request ("Begin
+// handshake reply failed: Failed to convert octet sequence to ASN1 integer") and the two never
+// match. Which side begins follows from the participants' GUIDs, which DDS Security derives
+// from the certificates' subject names, so the outcome is fixed per pair of enclave names (in
+// any keystore): docs/SECURITY.md has the measured matrix. This pins one pair each way.
+TEST_F(SecurityProcessTest, MixedVendorLinksWorkOnlyWhenCycloneBeginsTheHandshake) {
+  std::string err;
+  // Measured working: Cyclone (as /robot2/navigation) begins the handshake.
+  auto works = Exchange(
+      Peer(Sub("/robot1/status", 3, 40), "cyclonedds", 44, Team(), "/robot2/navigation"),
+      Peer(Pub("/robot1/status", 3, 10), "fastdds", 44, Team(), "/robot1/navigation"), &err);
+  EXPECT_EQ(works["received"], 3) << err;
+  // Known failure (pinned): Fast DDS (as /robot2/navigation) begins it and Cyclone refuses.
+  auto fails = Exchange(
+      Peer(Sub("/robot1/status", 3, 15), "fastdds", 44, Team(), "/robot2/navigation"),
+      Peer(Pub("/robot1/status", 3, 15), "cyclonedds", 44, Team(), "/robot1/navigation"), &err);
+  EXPECT_EQ(fails["received"], 0) << "Cyclone accepted Fast DDS's handshake: the vendors were "
+                                     "fixed, so update docs/SECURITY.md and this test";
+  EXPECT_NE(err.find("Failed to convert octet sequence to ASN1 integer"), std::string::npos) << err;
+}
+
+// The whole mission with one switch: `secure:=true` makes the keystore, issues every
+// component's enclave and runs the simulator, SLAM, victim detection and navigation secured.
+// A plain participant in robot1's domain meanwhile sees none of its topics.
+TEST_F(SecurityProcessTest, ASecuredMissionRunsAndHidesItsTopicsFromPlainParticipants) {
+  const std::string run_dir = root_ + "/mission_run";
+  const std::string keystore = root_ + "/mission_keystore";
+  Subprocess launch({kSaviour, "launch",
+                     std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/mission.yaml", "robots:=1",
+                     "world:=" + kWorlds + "/test_room.yaml", "start_robot1:=2 4 0",
+                     "domain_base:=42", "duration:=40", "real_time_factor:=2", "secure:=true",
+                     "keystore:=" + keystore, "--run-dir", run_dir});
+  ASSERT_TRUE(launch.WaitForOutput("started robot1/navigation", 120s))
+      << launch.out() << launch.err();
+  EXPECT_NE(launch.out().find("[launch] created keystore " + keystore), std::string::npos);
+  // A team member joins: an operator identity issued from the mission's keystore.
+  Run({kSaviour, "keystore", "add", keystore, "/station/operator"});
+  auto plain = RunProcess({kSaviour, "topic", "list", "--domain", "43"}, 60s);
+  auto member =
+      RunProcess({"/usr/bin/env", "SAVIOUR_KEYSTORE=" + keystore,
+                  "SAVIOUR_ENCLAVE=/station/operator", kSaviour, "topic", "list", "--domain", "43"},
+                 60s);
+  ASSERT_EQ(launch.Wait(240s), 0) << launch.out() << launch.err();
+  EXPECT_EQ(plain.out.find("/robot1/scan"), std::string::npos) << plain.out;
+  EXPECT_NE(member.out.find("/robot1/scan"), std::string::npos) << member.out << member.err;
+  EXPECT_NE(launch.out().find("required component sim exited with code 0"), std::string::npos);
+  EXPECT_EQ(launch.out().find("DDS Security refused"), std::string::npos) << launch.out();
+  const std::string navigation = Read(run_dir + "/robot1.navigation.log");
+  EXPECT_EQ(navigation.find("poses 0,"), std::string::npos) << navigation;
+  EXPECT_EQ(navigation.find("scans 0,"), std::string::npos) << navigation;
+  const std::string sim = Read(run_dir + "/sim.log");
+  const size_t explored = sim.find("explored ");
+  ASSERT_NE(explored, std::string::npos) << sim;
+  EXPECT_GT(std::stod(sim.substr(explored + 9)), 10.0) << sim.substr(explored);
+}
+
 }  // namespace

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "saviour/launch/substitution.h"
+#include "saviour/security/policy.h"
 
 namespace saviour::launch {
 
@@ -72,8 +73,8 @@ class Loader {
     scope.file = path;
     scope.dir = fs::path(path).parent_path().string();
     Status status = CheckKeys(root, scope,
-                              {"arguments", "hosts", "discovery", "shutdown_timeout", "defaults",
-                               "components", "robots", "robot_template"});
+                              {"arguments", "hosts", "discovery", "security", "shutdown_timeout",
+                               "defaults", "components", "robots", "robot_template"});
     if (!status.ok()) return status;
     if (status = BindArguments(root["arguments"], given, top_level, &scope); !status.ok()) {
       return status;
@@ -81,6 +82,9 @@ class Loader {
     if (top_level) description_.arguments = scope.arguments;
     if (root["hosts"] && (status = ReadHosts(root["hosts"], scope)).ok() == false) return status;
     if (root["discovery"] && !(status = ReadDiscovery(root["discovery"], scope)).ok()) {
+      return status;
+    }
+    if (root["security"] && !(status = ReadSecurity(root["security"], scope)).ok()) {
       return status;
     }
     if (root["shutdown_timeout"]) {
@@ -227,6 +231,34 @@ class Loader {
     return Status();
   }
 
+  Status ReadSecurity(const YAML::Node& node, const Scope& scope) {
+    if (!node.IsMap()) return Error(node, scope, "'security' must be a mapping with 'keystore'");
+    Status status = CheckKeys(node, scope, {"enabled", "keystore", "create", "policy"});
+    if (!status.ok()) return status;
+    SecuritySpec& security = description_.security;
+    security.enabled = true;
+    if (node["enabled"]) {
+      Result<bool> enabled = Bool(node["enabled"], scope, "enabled");
+      if (!enabled.ok()) return enabled.status();
+      security.enabled = enabled.value();
+    }
+    if (!node["keystore"]) return Error(node, scope, "'security' needs 'keystore: DIR'");
+    Result<std::string> keystore = Path(node["keystore"], scope);
+    if (!keystore.ok()) return keystore.status();
+    security.keystore = keystore.value();
+    if (node["create"]) {
+      Result<bool> create = Bool(node["create"], scope, "create");
+      if (!create.ok()) return create.status();
+      security.create = create.value();
+    }
+    if (node["policy"]) {
+      Result<std::string> policy = Path(node["policy"], scope);
+      if (!policy.ok()) return policy.status();
+      security.policy = policy.value();
+    }
+    return Status();
+  }
+
   // --- components, groups, includes, robots -------------------------------------------------
 
   Status ReadEntries(const YAML::Node& entries, const Scope& scope) {
@@ -353,7 +385,7 @@ class Loader {
     Status status = CheckKeys(node, scope,
                               {"name", "executable", "args", "namespace", "domain", "parameters",
                                "env", "dds", "qos_file", "output", "required", "respawn",
-                               "respawn_delay", "respawn_max", "host", "wait_for"});
+                               "respawn_delay", "respawn_max", "host", "wait_for", "enclave"});
     if (!status.ok()) return status;
     ComponentSpec component;
     component.location = Location(node, scope);
@@ -461,6 +493,15 @@ class Loader {
     }
     if (node["wait_for"] && !(status = WaitFor(node["wait_for"], scope, &component)).ok()) {
       return status;
+    }
+    if (node["enclave"]) {
+      Result<std::string> enclave = Text(node["enclave"], scope);
+      if (!enclave.ok()) return enclave.status();
+      if (!security::IsValidEnclaveName(enclave.value())) {
+        return Error(node["enclave"], scope,
+                     "enclave '" + enclave.value() + "': expected a name like /robot1/slam");
+      }
+      component.enclave = enclave.value();
     }
     description_.components.push_back(std::move(component));
     return Status();
@@ -784,6 +825,15 @@ Result<LaunchDescription> LoadLaunchFile(const std::string& path, const LoadOpti
                              "' uses cyclonedds, which cannot use the Fast DDS discovery "
                              "server; use discovery mode static_peers");
       }
+    }
+  }
+  // Security: every component authenticates as its enclave (by default its own name,
+  // robot1/slam -> /robot1/slam), through the same variables every node reads.
+  if (description->security.enabled) {
+    for (ComponentSpec& component : description->components) {
+      if (component.enclave.empty()) component.enclave = "/" + component.name;
+      component.environment["SAVIOUR_KEYSTORE"] = description->security.keystore;
+      component.environment["SAVIOUR_ENCLAVE"] = component.enclave;
     }
   }
   if (discovery.mode != DiscoverySpec::Mode::kMulticast) {

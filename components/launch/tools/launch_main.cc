@@ -12,14 +12,18 @@
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "dds_topic_watcher.h"
 #include "saviour/launch/launch_file.h"
 #include "saviour/launch/supervisor.h"
+#include "saviour/security/keystore.h"
 #include "shared_memory_cleanup.h"
 
 namespace {
@@ -45,6 +49,10 @@ std::string DefaultRunDir(const std::string& file, const std::string& host) {
 
 void PrintPlan(const saviour::launch::LaunchDescription& description, const std::string& host) {
   std::cout << "launch file: " << description.file << "\n";
+  if (description.security.enabled) {
+    std::cout << "  security: keystore " << description.security.keystore
+              << (description.security.create ? " (created if missing)" : "") << "\n";
+  }
   for (const auto& [name, value] : description.arguments) {
     std::cout << "  argument " << name << " = " << value << "\n";
   }
@@ -55,10 +63,80 @@ void PrintPlan(const saviour::launch::LaunchDescription& description, const std:
     for (const std::string& argument : component.arguments) std::cout << " " << argument;
     if (component.domain) std::cout << "  [domain " << *component.domain << "]";
     if (!component.dds.empty()) std::cout << "  [" << component.dds << "]";
+    if (!component.enclave.empty()) std::cout << "  [enclave " << component.enclave << "]";
     if (component.required) std::cout << "  [required]";
     if (component.respawn) std::cout << "  [respawn]";
     std::cout << "\n";
   }
+}
+
+// The enclaves this host's components (and the launcher's own topic watcher) authenticate as:
+// made when the launch file says `create: true`, then checked, so an expired or tampered
+// identity stops the launch before anything starts, with the reason.
+bool PrepareSecurity(const saviour::launch::LaunchDescription& description,
+                     const std::string& host) {
+  const saviour::launch::SecuritySpec& security = description.security;
+  if (!security.enabled) return true;
+  namespace sec = saviour::security;
+  if (!sec::KeystoreExists(security.keystore)) {
+    if (!security.create) {
+      std::cerr << "saviour launch: security is on but " << security.keystore
+                << " is not a keystore (set 'create: true' under 'security', or run `saviour "
+                   "keystore create "
+                << security.keystore << "`)\n";
+      return false;
+    }
+    sec::KeystoreOptions options;
+    if (!security.policy.empty()) {
+      auto policy = sec::SecurityPolicy::LoadFile(security.policy);
+      if (!policy.ok()) {
+        std::cerr << "saviour launch: " << policy.status().message() << "\n";
+        return false;
+      }
+      std::ifstream in(security.policy);
+      std::stringstream text;
+      text << in.rdbuf();
+      options.policy_yaml = text.str();
+      options.policy_origin = security.policy;
+    }
+    if (saviour::Status s = sec::CreateKeystore(security.keystore, options); !s.ok()) {
+      std::cerr << "saviour launch: " << s.message() << "\n";
+      return false;
+    }
+    std::cout << "[launch] created keystore " << security.keystore << std::endl;
+  }
+  std::vector<std::string> enclaves = {"/launch"};
+  for (const auto& component : description.components) {
+    if (!host.empty() && !component.host.empty() && component.host != host) continue;
+    enclaves.push_back(component.enclave);
+  }
+  for (const std::string& enclave : enclaves) {
+    if (!fs::is_directory(sec::FilesOf(security.keystore, enclave).folder) && security.create) {
+      if (saviour::Status s = sec::AddEnclave(security.keystore, enclave, {}); !s.ok()) {
+        std::cerr << "saviour launch: " << s.message() << "\n";
+        return false;
+      }
+      std::cout << "[launch] issued enclave " << enclave << std::endl;
+    }
+    const saviour::Status s = sec::DiagnoseEnclave(security.keystore, enclave, std::time(nullptr));
+    if (!s.ok()) {
+      std::cerr << "saviour launch: " << s.message() << "\n";
+      return false;
+    }
+  }
+  std::set<std::string> vendors;
+  for (const auto& component : description.components) {
+    vendors.insert(component.dds.empty() ? "default" : component.dds);
+  }
+  if (vendors.size() > 1) {
+    std::cerr << "[launch] warning: security with both Fast DDS and Cyclone DDS components: a "
+                 "secured link between the two vendors works only for some pairs of enclaves "
+                 "(docs/SECURITY.md, 'Mixed vendors')\n";
+  }
+  // The launcher's own participants (the wait_for watcher) are team members too.
+  setenv("SAVIOUR_KEYSTORE", security.keystore.c_str(), 1);
+  setenv("SAVIOUR_ENCLAVE", "/launch", 1);
+  return true;
 }
 
 }  // namespace
@@ -104,6 +182,8 @@ int main(int argc, char** argv) {
     PrintPlan(description.value(), host);
     return 0;
   }
+
+  if (!PrepareSecurity(description.value(), host)) return 2;
 
   if (run_dir.empty()) run_dir = DefaultRunDir(file, host);
   std::error_code error;

@@ -39,6 +39,7 @@ struct ComponentSpec {
   std::map<std::string, std::string> environment;
   std::string dds;       // "fastdds" / "cyclonedds"; "" = inherit
   std::string qos_file;  // "" = the built-in profiles
+  std::string enclave;   // DDS Security identity when the launch is secured: "/robot1/slam"
   OutputMode output = OutputMode::kBoth;
   bool required = false;  // its exit ends the launch
   bool respawn = false;
@@ -64,11 +65,21 @@ struct DiscoverySpec {
   bool udp_only = false;  // no shared-memory transport (hosts that share a kernel)
 };
 
+// DDS Security for the whole launch (docs/SECURITY.md): every component authenticates as its
+// enclave of `keystore`.
+struct SecuritySpec {
+  bool enabled = false;
+  std::string keystore;  // absolute path
+  bool create = false;   // make the keystore and missing enclaves before starting
+  std::string policy;    // topic policy for a new keystore; "" = the built-in one
+};
+
 struct LaunchDescription {
   std::string file;                              // absolute path of the top-level file
   std::map<std::string, std::string> arguments;  // resolved values
   std::vector<HostSpec> hosts;
   DiscoverySpec discovery;
+  SecuritySpec security;
   double shutdown_timeout_s = 5;          // per escalation step: SIGINT, then SIGTERM, then SIGKILL
   std::vector<ComponentSpec> components;  // in start order
 };
