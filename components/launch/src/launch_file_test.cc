@@ -280,5 +280,49 @@ TEST(ParseArgumentAssignmentsTest, SplitsNameAndValue) {
   EXPECT_FALSE(ParseArgumentAssignments({":=4"}).ok());
 }
 
+TEST_F(LaunchFileTest, OneSecurityFieldGivesEveryComponentItsEnclave) {
+  auto description = Load("secure.yaml", R"yaml(
+arguments:
+  secure: true
+security: {enabled: $(arg secure), keystore: $(dir)/keys, create: true}
+components:
+  - {name: sim, executable: /bin/true}
+  - {name: tool, executable: /bin/true, enclave: /station/operator}
+robots: 1
+robot_template:
+  components:
+    - {name: slam, executable: /bin/true}
+)yaml");
+  ASSERT_TRUE(description.ok()) << description.status().message();
+  EXPECT_TRUE(description->security.enabled);
+  EXPECT_TRUE(description->security.create);
+  EXPECT_EQ(description->security.keystore, (dir_ / "keys").string());
+  const ComponentSpec* sim = Find(description.value(), "sim");
+  ASSERT_NE(sim, nullptr);
+  EXPECT_EQ(sim->enclave, "/sim");
+  EXPECT_EQ(sim->environment.at("SAVIOUR_ENCLAVE"), "/sim");
+  EXPECT_EQ(sim->environment.at("SAVIOUR_KEYSTORE"), (dir_ / "keys").string());
+  EXPECT_EQ(Find(description.value(), "tool")->environment.at("SAVIOUR_ENCLAVE"),
+            "/station/operator");
+  EXPECT_EQ(Find(description.value(), "robot1/slam")->environment.at("SAVIOUR_ENCLAVE"),
+            "/robot1/slam");
+
+  LoadOptions plain;
+  plain.arguments = {{"secure", "false"}};
+  auto off = LoadLaunchFile((dir_ / "secure.yaml").string(), plain);
+  ASSERT_TRUE(off.ok()) << off.status().message();
+  EXPECT_FALSE(off->security.enabled);
+  EXPECT_EQ(Find(off.value(), "sim")->environment.count("SAVIOUR_KEYSTORE"), 0u);
+}
+
+TEST_F(LaunchFileTest, MalformedSecurityIsAnErrorWithItsPlace) {
+  EXPECT_THAT(ErrorOf("security: {create: true}\ncomponents: []\n"),
+              HasSubstr("'security' needs 'keystore: DIR'"));
+  EXPECT_THAT(ErrorOf("security: {keystore: k, crate: true}\n"), HasSubstr("unknown key 'crate'"));
+  EXPECT_THAT(ErrorOf("security: {keystore: k, create: maybe}\n"), HasSubstr("create"));
+  EXPECT_THAT(ErrorOf("components:\n  - {name: a, executable: /bin/true, enclave: robot1}\n"),
+              HasSubstr("enclave 'robot1'"));
+}
+
 }  // namespace
 }  // namespace saviour::launch
