@@ -2,8 +2,8 @@
 // samples and answers a "last" with the burst's count, through the Saviour layer or plain
 // Fast DDS (the same code path the benchmark's near side uses).
 //
-//   dds_bench_echo plain|layer|layer-inline|cyclone CASE DOMAIN     (CASE: 0=64B 1=scan720 2=64KiB
-//   3=rgb320x240)
+//   dds_bench_echo plain|layer|layer-inline|cyclone[-secure] CASE DOMAIN  (CASE: 0=64B
+//   1=scan720 2=64KiB 3=rgb320x240)
 
 #include <cstdlib>
 #include <iostream>
@@ -53,11 +53,20 @@ int Run(const std::string& impl, int domain) {
                                      /*replies=*/true);
     });
   }
-  // "layer", "layer-inline" (Fast DDS), "cyclone" (the layer on Cyclone DDS).
-  return Echo<Layer, Msg>([domain, impl](std::function<void(Msg&)> cb) {
+  // "layer", "layer-inline" (Fast DDS), "cyclone" (the layer on Cyclone DDS); "-secure" adds
+  // DDS Security with the keystore in $SAVIOUR_BENCH_KEYSTORE.
+  const bool secure = impl.size() > 7 && impl.compare(impl.size() - 7, 7, "-secure") == 0;
+  const std::string base = secure ? impl.substr(0, impl.size() - 7) : impl;
+  const char* keystore = std::getenv("SAVIOUR_BENCH_KEYSTORE");
+  if (secure && keystore == nullptr) {
+    std::cerr << "dds_bench_echo: " << impl << " needs SAVIOUR_BENCH_KEYSTORE\n";
+    return 2;
+  }
+  return Echo<Layer, Msg>([=](std::function<void(Msg&)> cb) {
     return std::make_unique<Layer>(domain, "/bench/pong", "/bench/ping", std::move(cb),
-                                   impl == "layer-inline",
-                                   impl == "cyclone" ? "cyclonedds" : "fastdds", /*replies=*/true);
+                                   base == "layer-inline",
+                                   base == "cyclone" ? "cyclonedds" : "fastdds", /*replies=*/true,
+                                   secure ? std::string(keystore) : std::string());
   });
 }
 

@@ -4,6 +4,10 @@
 //
 //   build/bin/dds_benchmark [--benchmark_filter=...] [--benchmark_format=json]
 //
+// With SAVIOUR_BENCH_KEYSTORE=DIR (a keystore holding the /bag enclave) the layer and cyclone
+// variants also run with DDS Security ("layer-secure", "cyclone-secure"), for its cost.
+// SAVIOUR_BENCH_DOMAINS=FIRST-LAST moves the domains off the default 60-200.
+//
 // Latency: ping-pong with dds_bench_echo; one-way = round trip / 2 (both processes on this
 // host). Reported: mean (the benchmark's time) and p50/p99 counters in microseconds.
 // Throughput: bursts of reliable samples the echo counts; msgs/s and MB/s counters, and
@@ -13,6 +17,8 @@
 
 #include <algorithm>
 #include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
 #include <mutex>
 
 #include "bench_messages.h"
@@ -160,8 +166,14 @@ void RunBench(benchmark::State& state, const std::string& echo_impl, Case c, int
 
 // Each run gets fresh domains, so endpoints of a previous repetition are never matched.
 int NextDomain() {
-  static int next = 60;
-  if (next > 200) next = 60;
+  static int first = 60, last = 200;
+  static int next = [] {
+    if (const char* range = std::getenv("SAVIOUR_BENCH_DOMAINS")) {
+      std::sscanf(range, "%d-%d", &first, &last);
+    }
+    return first;
+  }();
+  if (next > last) next = first;
   return next++;
 }
 
@@ -184,8 +196,13 @@ void Register(Case c) {
                      {"layer", "layer", "layer"},
                      {"layer-inline", "layer-inline", "layer-inline"},
                      {"cyclone", "cyclone", "cyclone"},
-                     {"fastdds-cyclone", "layer", "cyclone"}};
+                     {"fastdds-cyclone", "layer", "cyclone"},
+                     {"layer-secure", "layer-secure", "layer-secure"},
+                     {"cyclone-secure", "cyclone-secure", "cyclone-secure"}};
+    const bool secure_variants = std::getenv("SAVIOUR_BENCH_KEYSTORE") != nullptr;
     for (const Variant& v : kVariants) {
+      const bool secure = std::string(v.name).find("-secure") != std::string::npos;
+      if (secure && !secure_variants) continue;
       if (throughput && std::string(v.name) == "layer-inline") continue;
       const std::string name =
           std::string(throughput ? "Throughput/" : "Latency/") + CaseName(c) + "/" + v.name;
@@ -199,13 +216,15 @@ void Register(Case c) {
               });
         } else {
           const bool on_receive_thread = near_impl == "layer-inline";
-          const std::string backend = near_impl == "cyclone" ? "cyclonedds" : "fastdds";
-          RunBench<Layer, Msg>(state, echo_impl, c, d, throughput,
-                               [d, on_receive_thread, backend](std::function<void(Msg&)> cb) {
-                                 return std::make_unique<Layer>(d, "/bench/ping", "/bench/pong",
-                                                                std::move(cb), on_receive_thread,
-                                                                backend);
-                               });
+          const bool near_secure = near_impl.find("-secure") != std::string::npos;
+          const std::string backend = near_impl.rfind("cyclone", 0) == 0 ? "cyclonedds" : "fastdds";
+          const std::string keystore = near_secure ? std::getenv("SAVIOUR_BENCH_KEYSTORE") : "";
+          RunBench<Layer, Msg>(
+              state, echo_impl, c, d, throughput,
+              [d, on_receive_thread, backend, keystore](std::function<void(Msg&)> cb) {
+                return std::make_unique<Layer>(d, "/bench/ping", "/bench/pong", std::move(cb),
+                                               on_receive_thread, backend, false, keystore);
+              });
         }
       });
       b->UseManualTime()

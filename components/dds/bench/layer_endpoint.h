@@ -30,11 +30,15 @@ class LayerEndpoint {
  public:
   LayerEndpoint(int domain, const std::string& out_topic, const std::string& in_topic,
                 std::function<void(Msg&)> on_sample, bool on_receive_thread,
-                const std::string& backend = "fastdds", bool replies = false) {
+                const std::string& backend = "fastdds", bool replies = false,
+                const std::string& keystore = "") {
     dds::NodeOptions options;
     options.name = "bench_" + std::to_string(getpid());
     options.domain_id = domain;
     options.backend = backend;
+    // Secured variants: the keystore's /bag enclave may publish and subscribe every topic.
+    options.keystore = keystore;
+    if (!keystore.empty()) options.enclave = "/bag";
     node_ = std::move(dds::Node::Create(options)).value();
     publisher_ = node_->CreatePublisher<Msg>(out_topic, BenchProfile(replies)).value();
     subscription_ = node_
