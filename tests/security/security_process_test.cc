@@ -343,37 +343,44 @@ TEST_F(SecurityProcessTest, MixedVendorLinksWorkOnlyWhenCycloneBeginsTheHandshak
 
 // The whole mission with one switch: `secure:=true` makes the keystore, issues every
 // component's enclave and runs the simulator, SLAM, victim detection and navigation secured.
-// A plain participant in robot1's domain meanwhile sees none of its topics.
+// A plain participant in robot1's domain meanwhile sees none of its topics. Run on each vendor
+// alone: an all-Cyclone secured mission is the workaround for the mixed-vendor limit above.
 TEST_F(SecurityProcessTest, ASecuredMissionRunsAndHidesItsTopicsFromPlainParticipants) {
-  const std::string run_dir = root_ + "/mission_run";
-  const std::string keystore = root_ + "/mission_keystore";
-  Subprocess launch({kSaviour, "launch",
-                     std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/mission.yaml", "robots:=1",
-                     "world:=" + kWorlds + "/test_room.yaml", "start_robot1:=2 4 0",
-                     "domain_base:=42", "duration:=40", "real_time_factor:=2", "secure:=true",
-                     "keystore:=" + keystore, "--run-dir", run_dir});
-  ASSERT_TRUE(launch.WaitForOutput("started robot1/navigation", 120s))
-      << launch.out() << launch.err();
-  EXPECT_NE(launch.out().find("[launch] created keystore " + keystore), std::string::npos);
-  // A team member joins: an operator identity issued from the mission's keystore.
-  Run({kSaviour, "keystore", "add", keystore, "/station/operator"});
-  auto plain = RunProcess({kSaviour, "topic", "list", "--domain", "43"}, 60s);
-  auto member =
-      RunProcess({"/usr/bin/env", "SAVIOUR_KEYSTORE=" + keystore,
-                  "SAVIOUR_ENCLAVE=/station/operator", kSaviour, "topic", "list", "--domain", "43"},
-                 60s);
-  ASSERT_EQ(launch.Wait(240s), 0) << launch.out() << launch.err();
-  EXPECT_EQ(plain.out.find("/robot1/scan"), std::string::npos) << plain.out;
-  EXPECT_NE(member.out.find("/robot1/scan"), std::string::npos) << member.out << member.err;
-  EXPECT_NE(launch.out().find("required component sim exited with code 0"), std::string::npos);
-  EXPECT_EQ(launch.out().find("DDS Security refused"), std::string::npos) << launch.out();
-  const std::string navigation = Read(run_dir + "/robot1.navigation.log");
-  EXPECT_EQ(navigation.find("poses 0,"), std::string::npos) << navigation;
-  EXPECT_EQ(navigation.find("scans 0,"), std::string::npos) << navigation;
-  const std::string sim = Read(run_dir + "/sim.log");
-  const size_t explored = sim.find("explored ");
-  ASSERT_NE(explored, std::string::npos) << sim;
-  EXPECT_GT(std::stod(sim.substr(explored + 9)), 10.0) << sim.substr(explored);
+  for (const std::string vendor : {"fastdds", "cyclonedds"}) {
+    SCOPED_TRACE(vendor);
+    const std::string run_dir = root_ + "/mission_run_" + vendor;
+    const std::string keystore = root_ + "/mission_keystore_" + vendor;
+    Subprocess launch({kSaviour, "launch",
+                       std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/mission.yaml",
+                       "robots:=1", "world:=" + kWorlds + "/test_room.yaml", "start_robot1:=2 4 0",
+                       "domain_base:=42", "duration:=40", "real_time_factor:=2", "secure:=true",
+                       "keystore:=" + keystore, "robot_dds:=" + vendor, "station_dds:=" + vendor,
+                       "--run-dir", run_dir});
+    ASSERT_TRUE(launch.WaitForOutput("started robot1/navigation", 120s))
+        << launch.out() << launch.err();
+    EXPECT_NE(launch.out().find("[launch] created keystore " + keystore), std::string::npos);
+    // A team member joins: an operator identity issued from the mission's keystore.
+    Run({kSaviour, "keystore", "add", keystore, "/station/operator"});
+    auto plain = RunProcess(
+        {kSaviour, "topic", "list", "--domain", "43", "--dds", vendor, "--wait", "6"}, 60s);
+    auto member = RunProcess(
+        {"/usr/bin/env", "SAVIOUR_KEYSTORE=" + keystore, "SAVIOUR_ENCLAVE=/station/operator",
+         kSaviour, "topic", "list", "--domain", "43", "--dds", vendor, "--wait", "5"},
+        60s);
+    ASSERT_EQ(launch.Wait(240s), 0) << launch.out() << launch.err();
+    EXPECT_EQ(plain.out.find("/robot1/scan"), std::string::npos) << plain.out;
+    EXPECT_NE(member.out.find("/robot1/scan"), std::string::npos) << member.out << member.err;
+    EXPECT_NE(launch.out().find("required component sim exited with code 0"), std::string::npos);
+    EXPECT_EQ(launch.out().find("DDS Security refused"), std::string::npos) << launch.out();
+    const std::string navigation = Read(run_dir + "/robot1.navigation.log");
+    EXPECT_EQ(navigation.find("poses 0,"), std::string::npos) << navigation;
+    EXPECT_EQ(navigation.find("scans 0,"), std::string::npos) << navigation;
+    EXPECT_EQ(navigation.find("cmd_vel 0,"), std::string::npos) << navigation;
+    const std::string sim = Read(run_dir + "/sim.log");
+    const size_t explored = sim.find("explored ");
+    ASSERT_NE(explored, std::string::npos) << sim;
+    EXPECT_GT(std::stod(sim.substr(explored + 9)), 10.0) << sim.substr(explored);
+  }
 }
 
 }  // namespace
