@@ -144,6 +144,11 @@ Status Node::Init() {
       options_.namespace_ == "/" ? options_.name : options_.namespace_ + "/" + options_.name;
   participant_options.on_discovery = options_.on_discovery;
   if (Status s = ResolveSecurity(&participant_options); !s.ok()) return s;
+  if (participant_options.security && backend_->name() == "fake") {
+    // Silently unsecured would be worse than refusing: the fake bus has no DDS Security.
+    return Status::Error("the fake backend has no DDS Security; unset the keystore (enclave " +
+                         security_enclave_ + ") or use fastdds or cyclonedds");
+  }
   auto participant = backend_->CreateParticipant(participant_options);
   if (!participant.ok()) {
     if (security_enclave_.empty()) return participant.status();

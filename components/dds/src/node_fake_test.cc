@@ -1,5 +1,8 @@
 // Node, executor and QoS semantics on the in-process fake backend: fast and deterministic.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
 
 #include "saviour/dds/generated_types.h"
 #include "saviour/dds/node.h"
@@ -132,6 +135,37 @@ TEST(NodeFakeTest, SimTimeFollowsClock) {
   }
   EXPECT_EQ(node->NowNs(), 3000000000LL);
   EXPECT_GE(ticks, 2);
+}
+
+TEST(NodeFakeTest, SecurityArgumentsAreParsedAndAMissingEnclaveIsNamed) {
+  const char* argv[] = {"n", "--keystore", "/nonexistent/keystore", "--enclave", "/robot1/slam"};
+  auto options = ParseNodeArguments(5, argv, NodeOptions{});
+  ASSERT_TRUE(options.ok()) << options.status().message();
+  EXPECT_EQ(options.value().keystore, "/nonexistent/keystore");
+  EXPECT_EQ(options.value().enclave, "/robot1/slam");
+  options.value().name = "slam";
+  options.value().backend = "fake";
+  auto node = Node::Create(options.value());
+  ASSERT_FALSE(node.ok());
+  EXPECT_NE(node.status().message().find("enclave /robot1/slam is not in it"), std::string::npos)
+      << node.status().message();
+  EXPECT_NE(node.status().message().find("saviour keystore add /nonexistent/keystore /robot1/slam"),
+            std::string::npos);
+  options.value().enclave = "robot1 slam";
+  node = Node::Create(options.value());
+  ASSERT_FALSE(node.ok());
+  EXPECT_NE(node.status().message().find("not a valid name"), std::string::npos);
+  // An enclave that exists: the fake backend refuses rather than run unsecured.
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("node_fake_security_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir / "enclaves" / "robot1" / "slam");
+  options.value().keystore = dir.string();
+  options.value().enclave = "/robot1/slam";
+  node = Node::Create(options.value());
+  std::filesystem::remove_all(dir);
+  ASSERT_FALSE(node.ok());
+  EXPECT_NE(node.status().message().find("the fake backend has no DDS Security"), std::string::npos)
+      << node.status().message();
 }
 
 }  // namespace
