@@ -2,6 +2,7 @@
 # separate processes on real DDS. Run it with
 #
 #   build/bin/saviour launch launch_configs/mission.yaml [robots:=2] [world:=...] [robot_dds:=cyclonedds]
+#       [secure:=true]
 #
 # Robot k's onboard domain is domain_base + k, the station's is domain_base, and only the
 # routing components join the air domain (docs/TOPICS.md, docs/ROUTING.md).
@@ -24,6 +25,12 @@ arguments:
   seed: 1
   navigation_mode: {default: explore, description: "explore (autonomous from the start) or idle"}
   record: {default: "true", description: "record the station's and every robot's domain to <run folder>/mission.mcap"}
+  secure: {default: false, description: "DDS Security: each component authenticates with its own certificate, traffic is encrypted (docs/SECURITY.md)"}
+  keystore: {default: $(dir)/../keystore, description: "keystore folder for secure:=true (made on first use)"}
+
+# With secure:=true every component authenticates as its enclave (robot1/slam -> /robot1/slam)
+# of the keystore, which is created with launch_configs/security_policy.yaml if missing.
+security: {enabled: $(arg secure), keystore: $(arg keystore), create: true}
 
 components:
   - name: sim

@@ -5,6 +5,8 @@ arguments:
   air_domain: "$(eval $(arg domain_base) + 9)"
   robot_dds: fastdds
   duration: 60
+  secure: false
+  keystore: $(dir)/../keystore
 components:
   - include: mission.yaml
     arguments:
@@ -17,3 +19,5 @@ components:
       robot_dds: $(arg robot_dds)
       real_time_factor: 2
       duration: $(arg duration)
+      secure: $(arg secure)
+      keystore: $(arg keystore)
