@@ -19,3 +19,13 @@ if(TARGET comstation_unit_test)
                              SAVIOUR_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web")
 endif()
 
+# The DDS side.
+saviour_library(saviour_comstation_node
+  SRCS node/conversion.cc node/station_node.cc
+  INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/node
+  PUBLIC_DEPS saviour_comstation saviour_dds)
+saviour_executable(saviour-station SRCS node/main.cc DEPS saviour_comstation_node CLI11::CLI11)
+target_compile_definitions(saviour-station PRIVATE
+                           SAVIOUR_STATION_WEB_ROOT="${CMAKE_CURRENT_SOURCE_DIR}/web")
+saviour_test(comstation_node_test SRCS node/conversion_test.cc node/station_node_test.cc
+  DEPS saviour_comstation_node)

@@ -110,6 +110,12 @@ void StationState::OnCamera(const std::string& robot, std::vector<uint8_t> jpeg)
   ++it->second.camera_seq;
 }
 
+void StationState::OnForces(const std::string& robot, std::map<std::string, Vec2> forces) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  auto it = robots_.find(robot);
+  if (it != robots_.end()) it->second.forces = std::move(forces);
+}
+
 void StationState::OnLinks(const std::string& node, std::vector<Link> links) {
   std::lock_guard<std::mutex> lock(mutex_);
   for (Link& l : links) l.from = node;
@@ -263,6 +269,11 @@ json StationState::RobotJson(const std::string& id, const Robot& r, size_t from)
                     Round(s.end.y(), 100)});
   }
   j["latest_view"] = std::move(view);
+  if (!r.forces.empty()) {
+    json forces = json::object();
+    for (const auto& [name, f] : r.forces) forces[name] = {Round(f.x()), Round(f.y())};
+    j["forces"] = std::move(forces);
+  }
   if (Unknown(id)) {
     j["alignment"] = r.alignment_note.empty() ? "waiting for map" : r.alignment_note;
   }

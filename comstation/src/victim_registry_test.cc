@@ -101,7 +101,7 @@ TEST(VictimRegistryTest, SnapshotsAreSavedAsJpegFilesAndBadOnesAreNot) {
   EXPECT_NE(warning.find("not a JPEG"), std::string::npos);
   o.jpeg = FakeJpeg();
   ASSERT_TRUE(registry.Add(o).ok());
-  registry.Add(o);  // beyond max_photos = 2
+  ASSERT_TRUE(registry.Add(o).ok());  // beyond max_photos = 2
   EXPECT_EQ(registry.Find(a.value().victim_id)->photos.size(), 2u);
   std::filesystem::remove_all(dir);
 }

@@ -84,6 +84,8 @@ class StationState {
                     const std::vector<Segment>& segments);
   Result<VictimUpdate> OnVictim(VictimObservation observation, std::string* warning = nullptr);
   void OnCamera(const std::string& robot, std::vector<uint8_t> jpeg);
+  // Navigation force components (name -> vector, N), when the station can see them.
+  void OnForces(const std::string& robot, std::map<std::string, Vec2> forces);
   void OnLinks(const std::string& node, std::vector<Link> links);
   void OnRoutes(const std::string& owner, std::vector<Route> routes);
   void SetNow(int64_t now_ns);
@@ -131,6 +133,7 @@ class StationState {
     int64_t status_ns = 0;
     std::vector<uint8_t> camera;
     uint64_t camera_seq = 0;
+    std::map<std::string, Vec2> forces;
     std::vector<Segment> latest_view;  // last MapSegment's segments, merged map frame
     bool aligned = false;              // for unknown-start robots: transform found
     std::string alignment_note;
