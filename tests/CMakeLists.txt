@@ -123,3 +123,13 @@ saviour_test(mission_launch_test SRCS mission/mission_launch_test.cc
   DEPS saviour_test_support TIMEOUT 300)
 add_dependencies(mission_launch_test saviour-launch saviour-sim saviour-slam saviour-navigation
                  saviour-victims saviour)
+
+# The operator station in real headless Chromium (Debian chromium + npm playwright-core, both
+# installed by scripts/setup): a mission through saviour launch (tests/station/
+# station_mission.yaml, domains 93-95, HTTP port 18085), robots moving, a clicked goal, a victim
+# photo. Screenshots land in build/test_artifacts/station.
+add_test(NAME StationBrowserTest.MissionInHeadlessChromium
+         COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/station/station_browser_test.mjs
+                 ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_artifacts/station
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/station)
+set_tests_properties(StationBrowserTest.MissionInHeadlessChromium PROPERTIES TIMEOUT 900)
