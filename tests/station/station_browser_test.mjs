@@ -44,6 +44,18 @@ const log = (...a) => console.log('[station test]', ...a);
 let launch = null;
 let browser = null;
 let failed = false;
+const pids = {};  // component -> pid, from the launcher's output
+
+// CPU seconds (user + system) of a process so far, from /proc.
+function cpuSeconds(pid) {
+  try {
+    const f = fs.readFileSync(`/proc/${pid}/stat`, "utf8");
+    const fields = f.slice(f.lastIndexOf(")") + 2).split(" ");
+    return (Number(fields[11]) + Number(fields[12])) / 100;  // utime, stime in clock ticks
+  } catch (e) {
+    return NaN;
+  }
+}
 
 function fail(message) {
   failed = true;
@@ -72,11 +84,18 @@ async function stopMission() {
 async function main() {
   const args = [path.join(binDir, 'saviour'), 'launch', launchFile, `domain_base:=${domainBase}`,
     `http_port:=${port}`, `photos_dir:=${photosDir}`, '--run-dir', runDir];
-  if (measureOnly) args.push(`robots:=${robotsWanted}`);
+  if (measureOnly) {
+    const ids = Array.from({length: robotsWanted}, (_, i) => `robot${i + 1}`);
+    args.push(`robots:=${robotsWanted}`, `robot_list:=${ids.join(",")}`,
+      `direct:=${ids.map((id, i) => `${id}=${domainBase + i + 1}`).join(",")}`);
+  }
   log('starting', args.slice(1).join(' '));
   launch = spawn(args[0], args.slice(1), {stdio: ['ignore', 'pipe', 'pipe']});
   const output = fs.createWriteStream(path.join(artifactDir, 'launch.out'));
   launch.stdout.pipe(output);
+  launch.stdout.on("data", (chunk) => {
+    for (const m of String(chunk).matchAll(/started (\S+) \(pid (\d+)\)/g)) pids[m[1]] = Number(m[2]);
+  });
   launch.stderr.pipe(output);
 
   const url = `http://127.0.0.1:${port}/`;
@@ -110,7 +129,17 @@ async function main() {
   await page.screenshot({path: path.join(artifactDir, '1_loaded.png')});
 
   if (measureOnly) {
+    const before = Object.fromEntries(Object.entries(pids).map(([n, pid]) => [n, cpuSeconds(pid)]));
+    const clock0 = await page.evaluate(() => document.getElementById("clock").textContent);
+    const t0 = Date.now();
+    const frames0 = await page.evaluate(() => window.station.frames.length);
+    await page.evaluate(() => { window.station.frames.length = 0; });
     await sleep(seconds * 1000);
+    const wall = (Date.now() - t0) / 1000;
+    const cpu = {};
+    for (const [n, pid] of Object.entries(pids)) cpu[n] = +(100 * (cpuSeconds(pid) - before[n]) / wall).toFixed(1);
+    const clock1 = await page.evaluate(() => document.getElementById("clock").textContent);
+    console.log("CPU_PERCENT " + JSON.stringify({robots: robotsWanted, wall_s: +wall.toFixed(1), mission_clock: [clock0, clock1], frames_before: frames0, cpu}));
     await report(page);
     await page.screenshot({path: path.join(artifactDir, 'measure.png')});
     return;
