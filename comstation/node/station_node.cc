@@ -229,21 +229,8 @@ void StationNode::PublishMap() {
 }
 
 void StationNode::PublishMarkers() {
-  const json snapshot = state_.Snapshot();
-  std::vector<std::pair<std::string, Pose2>> robots;
-  for (const auto& [id, r] : snapshot["robots"].items()) {
-    if (r.contains("x")) {
-      robots.push_back(
-          {id, Pose2{Vec2(r["x"].get<double>(), r["y"].get<double>()), r["yaw"].get<double>()}});
-    }
-  }
-  std::vector<std::pair<std::string, Vec2>> victims;
-  for (const auto& v : snapshot["victims"]) {
-    if (v["status"] != "rejected") {
-      victims.push_back(
-          {v["id"].get<std::string>(), Vec2(v["x"].get<double>(), v["y"].get<double>())});
-    }
-  }
+  const auto robots = state_.RobotPoses();
+  const auto victims = state_.VictimPositions();
   if (Status s = markers_pub_->Publish(ToMarkers(state_.Merged(), robots, victims, node_->NowNs()));
       !s.ok()) {
     node_->logger().Warn("publishing /station/markers failed: {}", s.message());

@@ -440,6 +440,24 @@ std::vector<MergedSegment> StationState::Merged() const {
   return merged_;
 }
 
+std::vector<std::pair<std::string, Pose2>> StationState::RobotPoses() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::pair<std::string, Pose2>> out;
+  for (const auto& [id, r] : robots_) {
+    if (r.pose) out.emplace_back(id, *r.pose);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, Vec2>> StationState::VictimPositions() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::vector<std::pair<std::string, Vec2>> out;
+  for (const auto& [id, v] : registry_.victims()) {
+    if (v.status != VictimStatus::kRejected) out.emplace_back(id, v.position);
+  }
+  return out;
+}
+
 OccupancyGrid StationState::Grid() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return grid_;

@@ -97,6 +97,14 @@ struct WebServer::Impl {
     bool open() const { return open_; }
     Cursor& cursor() { return cursor_; }
     void Send(std::string text) {
+      // A client that does not read its replies (a flood of orders) is dropped, not buffered.
+      if (!open_) return;
+      if (queue_.size() >= 256) {
+        impl_->Log("websocket client not reading; closing it");
+        open_ = false;  // the pending write fails and empties the queue
+        beast::get_lowest_layer(ws_).close();
+        return;
+      }
       impl_->stats.ws_bytes_out += text.size();
       queue_.push_back(std::move(text));
       if (queue_.size() == 1) Write();

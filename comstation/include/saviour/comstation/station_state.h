@@ -115,6 +115,9 @@ class StationState {
   std::vector<uint8_t> OverlayPng() const;
   std::string MapSvg() const;
   std::vector<MergedSegment> Merged() const;
+  // Current robot poses (known ones) and non-rejected victims, for markers.
+  std::vector<std::pair<std::string, Pose2>> RobotPoses() const;
+  std::vector<std::pair<std::string, Vec2>> VictimPositions() const;
   OccupancyGrid Grid() const;
 
   // The score and the mission clock (sim time since the first input).
