@@ -23,7 +23,9 @@ window.station = S;  // for tests and the curious
 
 const canvas = document.getElementById('map');
 const ctx = canvas.getContext('2d');
-const view = {scale: 30, cx: 5, cy: 5, fitted: false};  // pixels per metre, world centre
+// Pixels per metre and the world point at the centre; `auto` refits as the map grows until
+// the operator zooms or pans.
+const view = {scale: 30, cx: 5, cy: 5, auto: true};
 let dirty = true;
 let path = [];       // path being drawn
 let ws = null;
@@ -59,7 +61,7 @@ function fit() {
   dirty = true;
   return true;
 }
-document.getElementById('fit').onclick = fit;
+document.getElementById('fit').onclick = () => { view.auto = true; fit(); };
 
 // ---- messages ----
 function say(text) { document.getElementById('message').textContent = text; }
@@ -123,7 +125,7 @@ function onUpdate(m) {
   }
   if (m.map) {
     S.segments = m.map.segments;
-    if (!view.fitted) view.fitted = fit();
+    if (view.auto) fit();
   }
   if (m.grid) loadGrid(m.grid);
   if (m.victims) {
@@ -423,7 +425,10 @@ let drag = null;
 canvas.addEventListener('contextmenu', (e) => e.preventDefault());
 canvas.addEventListener('mousedown', (e) => {
   canvas.focus();
-  if (e.button === 2 || tool() === 'pan') drag = {x: e.offsetX, y: e.offsetY, cx: view.cx, cy: view.cy};
+  if (e.button === 2 || tool() === 'pan') {
+    drag = {x: e.offsetX, y: e.offsetY, cx: view.cx, cy: view.cy};
+    view.auto = false;
+  }
 });
 window.addEventListener('mousemove', (e) => {
   if (!drag) return;
@@ -461,6 +466,7 @@ function sendPath() {
 canvas.addEventListener('dblclick', () => { if (tool() === 'path') sendPath(); });
 canvas.addEventListener('wheel', (e) => {
   e.preventDefault();
+  view.auto = false;
   const [wx, wy] = toWorld(e.offsetX, e.offsetY);
   view.scale = Math.max(2, Math.min(400, view.scale * (e.deltaY < 0 ? 1.2 : 1 / 1.2)));
   const [nx, ny] = toWorld(e.offsetX, e.offsetY);

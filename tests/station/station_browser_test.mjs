@@ -168,7 +168,12 @@ async function main() {
     .filter(([x, y]) => Math.hypot(x - r2.x, y - r2.y) > 0.8)
     .sort((a, b) => Math.hypot(b[0] - r1.x, b[1] - r1.y) - Math.hypot(a[0] - r1.x, a[1] - r1.y))[0];
   const start = Math.hypot(goal[0] - r1.x, goal[1] - r1.y);
-  const [px, py] = await page.evaluate(([x, y]) => window.stationView.toScreen(x, y), goal);
+  // Hold the view still (as an operator does by zooming) so the map cannot refit between
+  // computing the click position and clicking.
+  const [px, py] = await page.evaluate(([x, y]) => {
+    window.stationView.view.auto = false;
+    return window.stationView.toScreen(x, y);
+  }, goal);
   await page.click('canvas#map', {position: {x: px, y: py}});
   log(`clicked goal (${goal}) for robot1 at (${r1.x.toFixed(2)}, ${r1.y.toFixed(2)}): ${start.toFixed(2)} m away`);
   const reply = await waitFor('the station to accept the goal', async () => {
