@@ -111,6 +111,27 @@ TEST_F(StationNodeTest, PosesVictimsAndOrdersFlowThroughTheStationDomain) {
   EXPECT_EQ(commands_.back().kind(), saviour_msgs::msg::OperatorCommand_Constants::KIND_STOP);
 }
 
+TEST_F(StationNodeTest, TeleopSwitchesModeAndTheDeadManSendsZeroWhenSamplesStop) {
+  Start();
+  std::vector<geometry_msgs::msg::Twist> twists;
+  auto teleop = robot_
+                    ->CreateSubscription<geometry_msgs::msg::Twist>(
+                        "/robot1/teleop", "teleop",
+                        [&](const geometry_msgs::msg::Twist& t, auto&) { twists.push_back(t); })
+                    .value();
+  auto reply = station_->HandleOrder(
+      {{"op", "teleop"}, {"robot", "robot1"}, {"linear", 0.4}, {"angular", 0.0}});
+  EXPECT_EQ(reply["ok"], true) << reply.dump();
+  ASSERT_TRUE(SpinUntil([&] { return !commands_.empty() && !twists.empty(); }));
+  EXPECT_EQ(commands_[0].kind(), saviour_msgs::msg::OperatorCommand_Constants::KIND_TELEOP);
+  EXPECT_DOUBLE_EQ(twists[0].linear().x(), 0.4);
+  // No more samples: within the 0.5 s dead-man (checked at 10 Hz) a zero twist follows.
+  ASSERT_TRUE(SpinUntil([&] { return twists.size() >= 2; }));
+  EXPECT_DOUBLE_EQ(twists.back().linear().x(), 0.0);
+  EXPECT_DOUBLE_EQ(twists.back().angular().z(), 0.0);
+  EXPECT_EQ(commands_.size(), 1u);  // one mode switch, not one per sample
+}
+
 TEST_F(StationNodeTest, DirectModeReadsTheRobotsOnboardDomain) {
   Start({{"robot1", 88}});
   ASSERT_TRUE(pose_pub_->Publish(Pose(1, 2)).ok());

@@ -10,7 +10,8 @@
 //      then, one VictimReport with a JPEG (tests/data/station/victim.jpg, a simulator camera
 //      view of the test room's victim) is published on robot1's domain with `saviour topic pub`
 //      and the test says so;
-//   5. the page's frame time is printed (FRAME_TIME ...).
+//   5. keyboard teleop switches robot2 to teleop, and it stands still once the key is released;
+//   6. map.png and map.svg export the merged map; the page's frame time is printed (FRAME_TIME).
 // Screenshots go to ARTIFACT_DIR. Generous timeouts: the machine is loaded.
 //
 //   node station_browser_test.mjs BIN_DIR SOURCE_DIR ARTIFACT_DIR [--robots N --launch FILE
@@ -212,6 +213,33 @@ async function main() {
   await page.screenshot({path: path.join(artifactDir, '4_victim_photo.png')});
   await page.click('#photo-viewer');
   await page.screenshot({path: path.join(artifactDir, '5_station.png')});
+
+  // 5. Keyboard teleop, and the dead-man: robot2 switches to teleop while the key is held and
+  // stands still once it is released.
+  await page.click('#robot-robot2 .name');
+  await page.focus('canvas#map');
+  const beforeTeleop = (await state()).robots.robot2;
+  await page.keyboard.down('ArrowUp');
+  await waitFor('robot2 to report mode teleop', async () => (await state()).robots.robot2.mode === 'teleop', 30000);
+  await sleep(1500);
+  const held = (await state()).robots.robot2;
+  await page.keyboard.up('ArrowUp');
+  await sleep(1500);
+  const released = (await state()).robots.robot2;
+  await sleep(2000);
+  const later = (await state()).robots.robot2;
+  const drift = Math.hypot(later.x - released.x, later.y - released.y);
+  log(`teleop: robot2 moved ${Math.hypot(held.x - beforeTeleop.x, held.y - beforeTeleop.y).toFixed(2)} m while the key was held, ` +
+    `${drift.toFixed(3)} m in the 2 s after the release`);
+  if (drift > 0.15) fail(`robot2 kept moving after the teleop key was released (${drift.toFixed(2)} m)`);
+  // 6. The exports: an occupancy PNG and an SVG of the merged map, kept as artifacts.
+  const png = Buffer.from(await (await fetch(url + 'map.png')).arrayBuffer());
+  if (png.length < 100 || png.readUInt32BE(0) !== 0x89504e47) fail('map.png is not a PNG');
+  const svg = await (await fetch(url + 'map.svg')).text();
+  if (!svg.includes('<svg') || !svg.includes('<line')) fail('map.svg has no lines');
+  fs.writeFileSync(path.join(artifactDir, 'map.png'), png);
+  fs.writeFileSync(path.join(artifactDir, 'map.svg'), svg);
+  log(`exports: map.png ${png.length} bytes, map.svg ${svg.length} bytes`);
   await report(page);
 }
 
