@@ -133,3 +133,8 @@ add_test(NAME StationBrowserTest.MissionInHeadlessChromium
                  ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_artifacts/station
          WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/station)
 set_tests_properties(StationBrowserTest.MissionInHeadlessChromium PROPERTIES TIMEOUT 900)
+
+# saviour station as a process: argument errors, port in use, the read-only rule, SIGINT.
+saviour_test(station_process_test SRCS station/station_process_test.cc
+  DEPS saviour_test_support TIMEOUT 240)
+add_dependencies(station_process_test saviour-station saviour)
