@@ -289,4 +289,45 @@ std::vector<MergedSegment> FuseSegments(const std::vector<std::pair<int, Segment
   return out;
 }
 
+size_t DropSegmentsOnTrajectories(std::vector<std::pair<int, Segment>>* segments,
+                                  const std::vector<Vec2>& trajectory_points, double radius_m) {
+  if (trajectory_points.empty() || radius_m <= 0) return 0;
+  const double cell = std::max(radius_m, 0.1);
+  std::unordered_map<int64_t, std::vector<Vec2>> grid;
+  auto key = [cell](const Vec2& p) {
+    return CellKey(static_cast<int64_t>(std::floor(p.x() / cell)),
+                   static_cast<int64_t>(std::floor(p.y() / cell)));
+  };
+  for (const Vec2& p : trajectory_points) {
+    if (IsFinite(p)) grid[key(p)].push_back(p);
+  }
+  auto near = [&](const Vec2& p) {
+    const int64_t cx = static_cast<int64_t>(std::floor(p.x() / cell));
+    const int64_t cy = static_cast<int64_t>(std::floor(p.y() / cell));
+    for (int64_t dx = -1; dx <= 1; ++dx) {
+      for (int64_t dy = -1; dy <= 1; ++dy) {
+        auto it = grid.find(CellKey(cx + dx, cy + dy));
+        if (it == grid.end()) continue;
+        for (const Vec2& q : it->second) {
+          if ((q - p).squaredNorm() <= radius_m * radius_m) return true;
+        }
+      }
+    }
+    return false;
+  };
+  const size_t before = segments->size();
+  segments->erase(std::remove_if(segments->begin(), segments->end(),
+                                 [&](const std::pair<int, Segment>& item) {
+                                   const Segment& s = item.second;
+                                   const int n = std::max(1, static_cast<int>(s.Length() / 0.05));
+                                   int close = 0;
+                                   for (int i = 0; i <= n; ++i) {
+                                     close += near(s.start + (s.end - s.start) * (double(i) / n));
+                                   }
+                                   return 2 * close > n + 1;
+                                 }),
+                  segments->end());
+  return before - segments->size();
+}
+
 }  // namespace saviour::comstation

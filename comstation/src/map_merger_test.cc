@@ -111,5 +111,22 @@ TEST(MapMergerTest, TransformMovesARobotsSegmentsIntoTheMap) {
   EXPECT_NEAR(segments[0].end.y(), 6.0, 1e-9);
 }
 
+TEST(MapMergerTest, SegmentsWhereARobotDroveAreDropped) {
+  // robot2 drove along y = 2; robot1's laser saw it pass as a short line 0.28 m to its side.
+  std::vector<Vec2> trajectory;
+  for (double x = 0; x <= 5; x += 0.1) trajectory.emplace_back(x, 2.0);
+  std::vector<std::pair<int, Segment>> segments = {
+      {0, S(1.0, 2.28, 1.5, 2.28)},  // the teammate: goes
+      {0, S(0.0, 2.6, 5.0, 2.6)},    // a wall 0.6 m from its path: stays
+      {0, S(4.8, 1.7, 6.5, 1.7)},    // a wall mostly beyond the path's end: stays
+      {1, S(2.0, 1.8, 2.4, 1.8)},    // another ghost: goes
+  };
+  EXPECT_EQ(DropSegmentsOnTrajectories(&segments, trajectory, 0.33), 2u);
+  ASSERT_EQ(segments.size(), 2u);
+  EXPECT_EQ(segments[0].second.start.y(), 2.6);
+  EXPECT_EQ(segments[1].second.start.y(), 1.7);
+  EXPECT_EQ(DropSegmentsOnTrajectories(&segments, {}, 0.33), 0u);
+}
+
 }  // namespace
 }  // namespace saviour::comstation

@@ -197,6 +197,8 @@ OccupancyGrid StationState::RefreshMap() {
     input.trajectory_points.insert(input.trajectory_points.end(), r.trajectory.begin(),
                                    r.trajectory.end());
   }
+  ghost_segments_ =
+      DropSegmentsOnTrajectories(&segments, input.trajectory_points, options_.ghost_radius_m);
   merged_ = FuseSegments(segments, options_.fusion);
   ++merged_version_;
   input.segments = merged_;
@@ -356,6 +358,7 @@ json StationState::Update(Cursor* cursor) const {
   j["clock_s"] = Round(static_cast<double>(MissionTimeLocked()) * 1e-9, 10);
   j["score"] = ScoreLocked();
   j["explored_m2"] = Round(free_area_m2_, 10);
+  j["ghost_segments"] = ghost_segments_;
   json robots = json::object();
   for (const auto& [id, r] : robots_) {
     size_t& sent = cursor->trajectory_sent[id];

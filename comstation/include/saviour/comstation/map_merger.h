@@ -124,6 +124,14 @@ class MapMerger {
 std::vector<MergedSegment> FuseSegments(const std::vector<std::pair<int, Segment>>& segments,
                                         const FusionOptions& options);
 
+// Removes segments that lie where a robot drove: a robot is a 0.3 m disc, so no wall stands
+// within `radius_m` of its trajectory. What the lasers saw of a teammate passing by (SLAM has
+// no notion of moving obstacles) ends up there. A segment goes when more than half of the
+// points sampled along it (every 5 cm) are that close to a trajectory point. Returns how many
+// went.
+size_t DropSegmentsOnTrajectories(std::vector<std::pair<int, Segment>>* segments,
+                                  const std::vector<Vec2>& trajectory_points, double radius_m);
+
 }  // namespace saviour::comstation
 
 #endif  // SAVIOUR_COMSTATION_MAP_MERGER_H_

@@ -55,6 +55,9 @@ struct StationStateOptions {
   size_t max_trajectory_points = 20000;
   double robot_lost_after_s = 3.0;         // no status for this long (station clock): lost
   std::vector<std::string> unknown_start;  // robots to align to the others' map
+  // Segments this close to any robot's trajectory are teammates seen by a laser, not walls
+  // (DropSegmentsOnTrajectories); 0 keeps them.
+  double ghost_radius_m = 0.33;
   AlignmentOptions alignment;
 };
 
@@ -163,6 +166,7 @@ class StationState {
   int64_t now_ns_ = 0;
   int64_t start_ns_ = 0;
   double free_area_m2_ = 0;
+  size_t ghost_segments_ = 0;  // dropped by the last refresh
 };
 
 // An order from the browser, validated.
