@@ -25,6 +25,7 @@ components:
   - name: station
     executable: saviour-station
     args: [run, --robots, $(arg robot_list), --use-sim-time, --direct, $(arg direct),
-           --http, "127.0.0.1:$(arg http_port)", --photos-dir, $(arg photos_dir)]
+           --http, "127.0.0.1:$(arg http_port)", --photos-dir, $(arg photos_dir),
+           --station-position, "0.8", "30"]
     domain: $(arg domain_base)
     wait_for: [{topic: /clock, domain: $(arg domain_base)}]

@@ -93,6 +93,25 @@ std::vector<Link> FromLinkReport(const saviour_msgs::msg::LinkReport& msg) {
   return links;
 }
 
+std::map<std::string, std::vector<Link>> LinksFromSignalMatrix(
+    const saviour_msgs::msg::SignalMatrix& msg) {
+  std::map<std::string, std::vector<Link>> links;
+  const size_t n = msg.node_ids().size();
+  if (msg.signal_dbm().size() != n * n) return links;  // malformed: nothing
+  const bool has_delivery = msg.delivery_ratio().size() == n * n;
+  for (size_t i = 0; i < n; ++i) {
+    std::vector<Link>& row = links[msg.node_ids()[i]];
+    for (size_t j = 0; j < n; ++j) {
+      const float dbm = msg.signal_dbm()[i * n + j];
+      if (i == j || !std::isfinite(dbm) || dbm < msg.link_cutoff_dbm()) continue;
+      const float quality = has_delivery ? msg.delivery_ratio()[i * n + j] : 1.0f;
+      row.push_back(
+          {msg.node_ids()[i], msg.node_ids()[j], dbm, std::isfinite(quality) ? quality : 0.0});
+    }
+  }
+  return links;
+}
+
 std::vector<Route> FromRouteTable(const saviour_msgs::msg::RouteTable& msg) {
   std::vector<Route> routes;
   for (const auto& r : msg.routes()) {

@@ -20,6 +20,10 @@ std::vector<Segment> FromLineSegments(const std::vector<saviour_msgs::msg::LineS
 RobotStatusInfo FromRobotStatus(const saviour_msgs::msg::RobotStatus& msg);
 VictimObservation FromVictimReport(const saviour_msgs::msg::VictimReport& msg);
 std::vector<Link> FromLinkReport(const saviour_msgs::msg::LinkReport& msg);
+// The simulator's radio state as each node's measured links (its row, links above the cutoff):
+// what routing would report, for the temporary --direct mode only.
+std::map<std::string, std::vector<Link>> LinksFromSignalMatrix(
+    const saviour_msgs::msg::SignalMatrix& msg);
 std::vector<Route> FromRouteTable(const saviour_msgs::msg::RouteTable& msg);
 // Force arrows of navigation's markers (namespace "<robot>/force/<name>"): name -> vector.
 std::map<std::string, Vec2> ForcesFromMarkers(const visualization_msgs::msg::MarkerArray& msg);

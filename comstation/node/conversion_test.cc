@@ -95,5 +95,21 @@ TEST(ConversionTest, OperatorMarkIsFlaggedAsOperatorEvidence) {
   EXPECT_TRUE(msg.evidence() & saviour_msgs::msg::VictimReport_Constants::EVIDENCE_OPERATOR);
 }
 
+TEST(ConversionTest, SignalMatrixRowsBecomeEachNodesLinks) {
+  saviour_msgs::msg::SignalMatrix m;
+  m.node_ids({"robot1", "robot2", "station"});
+  m.link_cutoff_dbm(-93.0f);
+  m.signal_dbm({0, -60, -95, -60, 0, -80, -95, -80, 0});
+  m.delivery_ratio({1, 0.99f, 0, 0.99f, 1, 0.7f, 0, 0.7f, 1});
+  auto links = LinksFromSignalMatrix(m);
+  ASSERT_EQ(links["robot1"].size(), 1u);  // robot1-station is below the cutoff
+  EXPECT_EQ(links["robot1"][0].to, "robot2");
+  ASSERT_EQ(links["station"].size(), 1u);
+  EXPECT_EQ(links["station"][0].to, "robot2");
+  EXPECT_FLOAT_EQ(links["station"][0].quality, 0.7f);
+  m.signal_dbm({0, -60});  // malformed: not n x n
+  EXPECT_TRUE(LinksFromSignalMatrix(m).empty());
+}
+
 }  // namespace
 }  // namespace saviour::comstation

@@ -9,6 +9,7 @@
 // station domain: a debugging bypass of the radio until routing carries the station's topics.
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -74,6 +75,7 @@ bool ParseHttp(const std::string& text, std::string* address, uint16_t* port, st
 struct RunArguments {
   std::string robots, http = "127.0.0.1:8080", token, photos_dir = "station_photos", direct,
                       unknown_start, web_root = SAVIOUR_STATION_WEB_ROOT;
+  std::vector<double> station_position;
   double push_rate_hz = 5.0;
 };
 
@@ -90,6 +92,14 @@ int Run(const RunArguments& args, const std::vector<std::string>& extras) {
   options.state.robots = SplitList(args.robots);
   options.state.unknown_start = SplitList(args.unknown_start);
   options.state.victims.photos_dir = args.photos_dir;
+  if (args.station_position.size() == 2) {
+    if (!std::isfinite(args.station_position[0]) || !std::isfinite(args.station_position[1])) {
+      std::cerr << "error: --station-position must be finite\n";
+      return 2;
+    }
+    options.state.station_position =
+        saviour::comstation::Vec2(args.station_position[0], args.station_position[1]);
+  }
   std::string error;
   if (!ParseDirect(args.direct, &options.direct, &error)) {
     std::cerr << "error: " << error << "\n";
@@ -171,6 +181,9 @@ int main(int argc, char** argv) {
   run->add_option("--direct", args.direct,
                   "TEMPORARY radio bypass: robot=domain,... read each robot on its onboard domain");
   run->add_option("--web-root", args.web_root, "Folder of the web page");
+  run->add_option("--station-position", args.station_position,
+                  "X Y of the station in the map frame (to draw its radio links)")
+      ->expected(2);
   run->add_option("--push-rate", args.push_rate_hz, "WebSocket updates per second")
       ->check(CLI::Range(0.2, 30.0));
   run->allow_extras();

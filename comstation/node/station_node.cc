@@ -197,6 +197,18 @@ Status StationNode::Init() {
     direct_nodes_.push_back(std::move(robot_node).value());
   }
   if (Status s = AttachNetwork(*node_); !s.ok()) return s;
+  if (!options_.direct.empty()) {
+    // TEMPORARY radio bypass: without routing there are no link reports, so the network view
+    // shows the simulator's radio state (what each node's routing would measure) instead.
+    auto matrix = node_->CreateSubscription<saviour_msgs::msg::SignalMatrix>(
+        "/sim/signal_matrix", "state", [this](const saviour_msgs::msg::SignalMatrix& msg, auto&) {
+          ++counters_.links;
+          for (auto& [id, links] : LinksFromSignalMatrix(msg))
+            state_.OnLinks(id, std::move(links));
+        });
+    if (!matrix.ok()) return matrix.status();
+    subscriptions_.push_back(matrix.value());
+  }
   auto victims =
       node_->CreatePublisher<saviour_msgs::msg::VictimReport>("/station/victims", "events");
   if (!victims.ok()) return victims.status();

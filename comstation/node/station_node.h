@@ -31,7 +31,8 @@ namespace saviour::comstation {
 struct StationNodeOptions {
   dds::NodeOptions node;  // the station domain
   StationStateOptions state;
-  std::map<std::string, int> direct;  // TEMPORARY radio bypass: robot -> onboard domain
+  std::map<std::string, int> direct;  // TEMPORARY radio bypass: robot -> onboard domain;
+                                      // links then come from /sim/signal_matrix
   double map_rate_hz = 0.5;
   double markers_rate_hz = 1.0;
   double teleop_deadman_s = 0.5;  // no teleop sample for this long: the robot gets a zero twist

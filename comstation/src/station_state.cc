@@ -347,8 +347,13 @@ json StationState::Hello(bool orders_allowed) const {
   }
   json modes = json::array();
   for (const char* m : kModeNames) modes.push_back(m);
-  return {
+  json hello = {
       {"type", "hello"}, {"robots", robots}, {"modes", modes}, {"orders_allowed", orders_allowed}};
+  if (options_.station_position) {
+    hello["station"] = {Round(options_.station_position->x()),
+                        Round(options_.station_position->y())};
+  }
+  return hello;
 }
 
 json StationState::Update(Cursor* cursor) const {

@@ -99,6 +99,7 @@ function onHello(m) {
     S.robots[r.id].trajectory = [];
   }
   S.ordersAllowed = m.orders_allowed;
+  S.station = m.station || null;
   S.modes = m.modes;
   if (!S.selected) S.selected = S.order[0];
   if (!m.orders_allowed) say('read-only: this station was started on a public address without --token');
@@ -259,6 +260,7 @@ function buildNetwork() {
   box.textContent = '';
   const table = el('table');
   for (const l of S.network.links) {
+    if (l.from > l.to && S.network.links.some((k) => k.from === l.to && k.to === l.from)) continue;
     table.append(el('tr', {}, el('td', {}, l.from + ' → ' + l.to), el('td', {}, l.signal_dbm + ' dBm'),
       el('td', {}, 'q ' + l.quality)));
   }
@@ -303,8 +305,18 @@ function draw() {
     ctx.stroke();
   }
   // Communication graph between robots (and routes drawn thicker, dashed).
-  const where = (id) => { const r = S.robots[id]; return r && r.x !== undefined ? [r.x, r.y] : null; };
+  const where = (id) => {
+    if (id === 'station') return S.station;
+    const r = S.robots[id];
+    return r && r.x !== undefined ? [r.x, r.y] : null;
+  };
+  if (S.station) {
+    const [sx, sy] = toScreen(S.station[0], S.station[1]);
+    ctx.fillStyle = '#124'; ctx.fillRect(sx - 7, sy - 7, 14, 14);
+    ctx.fillStyle = '#000'; ctx.font = 'bold 12px sans-serif'; ctx.fillText('station', sx + 9, sy + 4);
+  }
   for (const l of S.network.links) {
+    if (l.from > l.to && S.network.links.some((k) => k.from === l.to && k.to === l.from)) continue;  // once per pair
     const a = where(l.from), b = where(l.to);
     if (!a || !b) continue;
     const pa = toScreen(a[0], a[1]), pb = toScreen(b[0], b[1]);

@@ -3,7 +3,7 @@
 // robots with SLAM, victim detection and navigation, the station with --direct), and the test
 // checks, as an operator would see it:
 //   1. the page loads from the running mission and shows both robots and a merged map;
-//   2. the robots move on the map (their positions change);
+//   2. the robots move on the map (their positions change), and the radio links show;
 //   3. a goal set by clicking on the canvas makes that robot drive toward it (its distance to
 //      the goal shrinks, by the page's own state);
 //   4. a victim photo opens from the gallery. If the detector has not reported a victim by
@@ -158,6 +158,10 @@ async function main() {
   }, 120000);
   log(`${moved.id} moved ${moved.d.toFixed(2)} m on the map`);
   await page.screenshot({path: path.join(artifactDir, '2_moving.png')});
+  // The radio links (from the simulator's signal matrix while --direct stands in for routing).
+  const links = await waitFor('radio links in the network view', () => page.evaluate(() =>
+    window.station.network.links.length > 0 ? window.station.network.links : null), 60000);
+  log('network view:', links.map((l) => `${l.from}->${l.to} ${l.signal_dbm} dBm`).join(', '));
 
   // 3. A goal by clicking on the canvas.
   await page.click('#robot-robot1 .name');

@@ -23,6 +23,7 @@ components:
     executable: saviour-station
     args: [run, --robots, "robot1,robot2", --use-sim-time,
            --direct, "robot1=$(eval $(arg domain_base) + 1),robot2=$(eval $(arg domain_base) + 2)",
-           --http, "127.0.0.1:$(arg http_port)", --photos-dir, $(arg photos_dir)]
+           --http, "127.0.0.1:$(arg http_port)", --photos-dir, $(arg photos_dir),
+           --station-position, "1", "1"]
     domain: $(arg domain_base)
     wait_for: [{topic: /clock, domain: $(arg domain_base)}]

@@ -58,6 +58,7 @@ struct StationStateOptions {
   // Segments this close to any robot's trajectory are teammates seen by a laser, not walls
   // (DropSegmentsOnTrajectories); 0 keeps them.
   double ghost_radius_m = 0.33;
+  std::optional<Vec2> station_position;  // map frame, for drawing its links; unknown if unset
   AlignmentOptions alignment;
 };
 
