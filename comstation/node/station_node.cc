@@ -203,8 +203,7 @@ Status StationNode::Init() {
     auto matrix = node_->CreateSubscription<saviour_msgs::msg::SignalMatrix>(
         "/sim/signal_matrix", "state", [this](const saviour_msgs::msg::SignalMatrix& msg, auto&) {
           ++counters_.links;
-          for (auto& [id, links] : LinksFromSignalMatrix(msg))
-            state_.OnLinks(id, std::move(links));
+          for (auto& [id, links] : LinksFromSignalMatrix(msg)) state_.OnLinks(id, std::move(links));
         });
     if (!matrix.ok()) return matrix.status();
     subscriptions_.push_back(matrix.value());
