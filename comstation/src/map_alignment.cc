@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <opencv2/imgproc.hpp>
 #include <string>
 
@@ -214,10 +215,15 @@ Result<Alignment> AlignSegments(const std::vector<Segment>& robot,
     if (field.At(best.reference_from_robot * p) <= 2 * options.resolution_m) ++inliers;
   }
   best.inlier_fraction = static_cast<double>(inliers) / static_cast<double>(points.size());
-  if (best_score > options.max_mean_distance_m) {
-    return Status::Error("no good alignment: best mean wall distance " +
-                         std::to_string(best_score) + " m (limit " +
-                         std::to_string(options.max_mean_distance_m) + " m)");
+  if (best.inlier_fraction < options.min_inlier_fraction ||
+      best_score > options.max_mean_distance_m) {
+    char reason[200];
+    std::snprintf(reason, sizeof reason,
+                  "no good alignment yet: best has %.0f %% of the points on walls (need %.0f %%), "
+                  "mean distance %.3f m (limit %.3f m)",
+                  100 * best.inlier_fraction, 100 * options.min_inlier_fraction, best_score,
+                  options.max_mean_distance_m);
+    return Status::Error(reason);
   }
   return best;
 }

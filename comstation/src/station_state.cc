@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 namespace saviour::comstation {
 namespace {
@@ -167,12 +168,22 @@ OccupancyGrid StationState::RefreshMap() {
   // Align robots of unknown start that are not aligned yet, against the others' map.
   for (auto& [id, r] : robots_) {
     if (!Unknown(id) || r.aligned) continue;
-    std::vector<Segment> reference;
+    std::vector<std::pair<int, Segment>> known;
+    std::vector<Vec2> known_trajectories;
     for (const auto& [other, segment] : merger_.AllSegments()) {
       const std::string& other_id = merger_.robots()[other];
       if (other_id == id || (Unknown(other_id) && !robots_[other_id].aligned)) continue;
-      reference.push_back(segment);
+      known.emplace_back(other, segment);
     }
+    for (const auto& [other_id, other] : robots_) {
+      if (other_id == id || (Unknown(other_id) && !other.aligned)) continue;
+      known_trajectories.insert(known_trajectories.end(), other.trajectory.begin(),
+                                other.trajectory.end());
+    }
+    // Teammates seen by the others' lasers are no walls to align to.
+    DropSegmentsOnTrajectories(&known, known_trajectories, options_.ghost_radius_m);
+    std::vector<Segment> reference;
+    for (const auto& [other, segment] : known) reference.push_back(segment);
     const std::vector<Segment> own = merger_.RobotSegments(id);  // identity transform still
     auto alignment = AlignSegments(own, reference, options_.alignment);
     if (!alignment.ok()) {
@@ -184,7 +195,11 @@ OccupancyGrid StationState::RefreshMap() {
     if (r.pose) *r.pose = t * *r.pose;
     for (Vec2& p : r.trajectory) p = t * p;
     r.aligned = true;
-    r.alignment_note = "aligned";
+    char note[160];
+    std::snprintf(note, sizeof note, "aligned: (%.2f, %.2f, %.3f rad), %.0f %% on walls",
+                  t.translation.x(), t.translation.y(), t.yaw_rad,
+                  100 * alignment.value().inlier_fraction);
+    r.alignment_note = note;
   }
   if (merger_.version() == grid_input_version_) return grid_;
   grid_input_version_ = merger_.version();

@@ -88,7 +88,9 @@ TEST(StationStateTest, UnknownStartRobotIsAlignedAndItsPoseMoved) {
   Cursor cursor;
   json update = state.Update(&cursor);
   EXPECT_NEAR(update["robots"]["robot2"]["x"].get<double>(), 2.0, 0.1);
-  EXPECT_EQ(update["robots"]["robot2"]["alignment"], "aligned");
+  EXPECT_EQ(update["robots"]["robot2"]["alignment"].get<std::string>().rfind("aligned: (2.0", 0),
+            0u)
+      << update["robots"]["robot2"]["alignment"];
   // Fused: robot2's walls lie on robot1's, so the map did not double.
   EXPECT_LE(state.Merged().size(), building.size() + 2);
 }

@@ -2,7 +2,8 @@
 // playwright-core): a whole mission runs through `saviour launch` (test room, two exploring
 // robots with SLAM, victim detection and navigation, the station with --direct), and the test
 // checks, as an operator would see it:
-//   1. the page loads from the running mission and shows both robots and a merged map;
+//   1. the page loads from the running mission and shows both robots and a merged map, and
+//      robot2, whose SLAM was not told its start pose, is aligned to robot1's map;
 //   2. the robots move on the map (their positions change), and the radio links show;
 //   3. a goal set by clicking on the canvas makes that robot drive toward it (its distance to
 //      the goal shrinks, by the page's own state);
@@ -127,6 +128,18 @@ async function main() {
     return placed.length === robotsWanted && s.segments > 0 ? s : null;
   }, 180000);
   log('page shows', first.order.join(', '), 'and', first.segments, 'merged segments');
+
+  if (!measureOnly) {
+    // robot2's SLAM started at (0, 0, 0) while the robot stands at (2, 6, 0) of the map: the
+    // station must find that offset by matching robot2's map to robot1's.
+    const note = await waitFor('robot2 aligned to the merged map', () => page.evaluate(() => {
+      const a = window.station.robots.robot2.alignment || '';
+      return a.startsWith('aligned') ? a : null;
+    }), 120000);
+    const [, ax, ay, ayaw] = note.match(/\(([-\d.]+), ([-\d.]+), ([-\d.]+) rad\)/).map(Number);
+    log('robot2', note, '(truth: 2, 6, 0)');
+    if (Math.hypot(ax - 2, ay - 6) > 0.25 || Math.abs(ayaw) > 0.05) fail('robot2 aligned to the wrong place: ' + note);
+  }
   await page.screenshot({path: path.join(artifactDir, '1_loaded.png')});
 
   if (measureOnly) {

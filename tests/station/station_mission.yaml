@@ -2,7 +2,8 @@
 # exploring robots (simulator, SLAM, victim detection and navigation per robot, from
 # launch_configs/mission.yaml) and the operator station on top. Domains 93 (station), 94, 95.
 # The station reads the robots with the TEMPORARY --direct bypass of the radio until routing
-# carries the station domain's topics.
+# carries the station domain's topics. robot2 is deployed at (2, 6, 0) but its SLAM is told
+# (0, 0, 0): its start is unknown to the station, which must align its map (--unknown-start).
 arguments:
   domain_base: 93
   http_port: 18085
@@ -15,7 +16,7 @@ components:
       robots: 2
       world: $(dir)/../../launch_configs/worlds/test_room.yaml
       start_robot1: "2 4 0"
-      start_robot2: "2 6 0"
+      start_robot2: "0 0 0"
       domain_base: $(arg domain_base)
       real_time_factor: $(arg real_time_factor)
       duration: $(arg duration)
@@ -23,6 +24,7 @@ components:
     executable: saviour-station
     args: [run, --robots, "robot1,robot2", --use-sim-time,
            --direct, "robot1=$(eval $(arg domain_base) + 1),robot2=$(eval $(arg domain_base) + 2)",
+           --unknown-start, robot2,
            --http, "127.0.0.1:$(arg http_port)", --photos-dir, $(arg photos_dir),
            --station-position, "1", "1"]
     domain: $(arg domain_base)

@@ -24,7 +24,12 @@ struct AlignmentOptions {
   double sample_step_m = 0.1;         // spacing of the points sampled along segments
   int rotation_candidates = 3;        // histogram peaks tried (each also + pi)
   double min_overlap_length_m = 4.0;  // less segment length than this: refuse to align
-  double max_mean_distance_m = 0.12;  // a match worse than this is refused
+  // A match is accepted when at least this fraction of the robot's points lies on the
+  // reference's walls (within 2 cells) and the mean truncated distance is under the limit.
+  // Partial overlap is normal (each robot saw walls the others did not), so the fraction, not
+  // the mean, decides.
+  double min_inlier_fraction = 0.5;
+  double max_mean_distance_m = 0.3;
 };
 
 struct Alignment {
@@ -34,7 +39,7 @@ struct Alignment {
 };
 
 // Aligns `robot` (segments in its own frame) to `reference` (merged map frame). Fails with a
-// reason if either is too small or no candidate scores under max_mean_distance_m.
+// reason if either is too small or the best candidate misses the acceptance limits.
 Result<Alignment> AlignSegments(const std::vector<Segment>& robot,
                                 const std::vector<Segment>& reference,
                                 const AlignmentOptions& options = {});
