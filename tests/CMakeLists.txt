@@ -152,3 +152,17 @@ add_dependencies(security_process_test dds_peer saviour saviour-keystore saviour
 saviour_test(security_wire_test SRCS security/security_wire_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 300)
 add_dependencies(security_wire_test dds_peer saviour saviour-keystore)
+# The operator station in real headless Chromium (Debian chromium + npm playwright-core, both
+# installed by scripts/setup): a mission through saviour launch (tests/station/
+# station_mission.yaml, domains 93-95, HTTP port 18085), robots moving, a clicked goal, a victim
+# photo. Screenshots land in build/test_artifacts/station.
+add_test(NAME StationBrowserTest.MissionInHeadlessChromium
+         COMMAND ${NODE} ${CMAKE_CURRENT_SOURCE_DIR}/station/station_browser_test.mjs
+                 ${CMAKE_BINARY_DIR}/bin ${CMAKE_SOURCE_DIR} ${CMAKE_BINARY_DIR}/test_artifacts/station
+         WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/station)
+set_tests_properties(StationBrowserTest.MissionInHeadlessChromium PROPERTIES TIMEOUT 900)
+
+# saviour station as a process: argument errors, port in use, the read-only rule, SIGINT.
+saviour_test(station_process_test SRCS station/station_process_test.cc
+  DEPS saviour_test_support TIMEOUT 240)
+add_dependencies(station_process_test saviour-station saviour)
