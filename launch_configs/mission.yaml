@@ -25,6 +25,9 @@ arguments:
   seed: 1
   navigation_mode: {default: explore, description: "explore (autonomous from the start) or idle"}
   record: {default: "true", description: "record the station's and every robot's domain to <run folder>/mission.mcap"}
+  station: {default: "true", description: "run the operator station (web interface on http://127.0.0.1:<http_port>/)"}
+  http_port: 8080
+  station_position: {default: "0.8 30", description: "where the station stands (x y, map frame), for the map and the radio view"}
   secure: {default: false, description: "DDS Security: each component authenticates with its own certificate, traffic is encrypted (docs/SECURITY.md)"}
   keystore: {default: $(dir)/../keystore, description: "keystore folder for secure:=true (made on first use)"}
 
@@ -48,6 +51,15 @@ components:
            --quiet]
     dds: $(arg station_dds)
     enabled: $(arg record)
+  - name: station
+    executable: saviour-station
+    args: [run, --robots, $(team), --use-sim-time, --http, "127.0.0.1:$(arg http_port)",
+           --photos-dir, $(run_dir)/victims, --station-position,
+           "$(word 1 $(arg station_position))", "$(word 2 $(arg station_position))"]
+    domain: $(arg domain_base)
+    dds: $(arg station_dds)
+    wait_for: [{topic: /clock}]
+    enabled: $(arg station)
   - name: station_routing
     executable: saviour-routing
     args: [node, --id, station, --team, $(team), --air-domain, $(arg air_domain),

@@ -5,6 +5,7 @@ arguments:
   air_domain: "$(eval $(arg domain_base) + 9)"
   robot_dds: fastdds
   duration: 60
+  http_port: 8080
   secure: false
   keystore: $(dir)/../keystore
 components:
@@ -19,5 +20,7 @@ components:
       robot_dds: $(arg robot_dds)
       real_time_factor: 2
       duration: $(arg duration)
+      http_port: $(arg http_port)
+      station_position: "1 1"
       secure: $(arg secure)
       keystore: $(arg keystore)

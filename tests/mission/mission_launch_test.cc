@@ -35,13 +35,13 @@ TEST(MissionLaunchTest, TwoRobotsExploreTheTestRoomWithoutCollision) {
   fs::remove_all(run_dir);
   Subprocess launch({std::string(SAVIOUR_BIN_DIR) + "/saviour", "launch",
                      std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/test_mission.yaml",
-                     "domain_base:=127", "air_domain:=163", "duration:=60", "--run-dir",
-                     run_dir.string()});
+                     "domain_base:=127", "air_domain:=163", "http_port:=18099", "duration:=60",
+                     "--run-dir", run_dir.string()});
   ASSERT_EQ(launch.Wait(240s), 0) << launch.out() << launch.err();
   EXPECT_THAT(launch.out(), HasSubstr("required component sim exited with code 0"));
   for (const char* component :
-       {"station_routing", "robot1/routing", "robot1/slam", "robot1/navigation", "robot2/routing",
-        "robot2/slam", "robot2/navigation"}) {
+       {"station", "station_routing", "robot1/routing", "robot1/slam", "robot1/navigation",
+        "robot2/routing", "robot2/slam", "robot2/navigation"}) {
     EXPECT_THAT(launch.out(), HasSubstr(std::string(component) + " exited with code 0"));
   }
   // The simulator's last word: "explored A m^2; collisions robot1 N robot2 M".
@@ -71,6 +71,14 @@ TEST(MissionLaunchTest, TwoRobotsExploreTheTestRoomWithoutCollision) {
       << station;
   EXPECT_GT(std::stoi(routed[1]), 100) << station;
   EXPECT_EQ(routed[2], "0") << station;
+  // The operator station merged what arrived over the radio.
+  const std::string station_log = ReadFile(run_dir / "station.log");
+  std::smatch poses;
+  ASSERT_TRUE(
+      std::regex_search(station_log, poses, std::regex(R"(poses (\d+), map segments (\d+))")))
+      << station_log;
+  EXPECT_GT(std::stoi(poses[1]), 20) << station_log;
+  EXPECT_GT(std::stoi(poses[2]), 5) << station_log;
   // Everything was recorded (mission.yaml's default) into a file that reads back.
   auto info = saviour::testing::RunProcess({std::string(SAVIOUR_BIN_DIR) + "/saviour", "bag",
                                             "info", (run_dir / "mission.mcap").string()},

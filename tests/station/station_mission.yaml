@@ -1,8 +1,8 @@
 # The station's browser test (tests/station/station_browser_test.mjs): the test room with two
 # exploring robots (simulator, SLAM, victim detection and navigation per robot, from
 # launch_configs/mission.yaml) and the operator station on top. Domains 93 (station), 94, 95.
-# The station reads the robots with the TEMPORARY --direct bypass of the radio until routing
-# carries the station domain's topics. robot2 is deployed at (2, 6, 0) but its SLAM is told
+# The station reads the robots on its own domain, where the routing components deliver them over
+# the emulated radio (air domain 99). robot2 is deployed at (2, 6, 0) but its SLAM is told
 # (0, 0, 0): its start is unknown to the station, which must align its map (--unknown-start).
 arguments:
   domain_base: 93
@@ -20,11 +20,12 @@ components:
       domain_base: $(arg domain_base)
       real_time_factor: $(arg real_time_factor)
       duration: $(arg duration)
+      air_domain: 99
+      record: "false"
+      station: "false"
   - name: station
     executable: saviour-station
-    args: [run, --robots, "robot1,robot2", --use-sim-time,
-           --direct, "robot1=$(eval $(arg domain_base) + 1),robot2=$(eval $(arg domain_base) + 2)",
-           --unknown-start, robot2,
+    args: [run, --robots, "robot1,robot2", --use-sim-time, --unknown-start, robot2,
            --http, "127.0.0.1:$(arg http_port)", --photos-dir, $(arg photos_dir),
            --station-position, "1", "1"]
     domain: $(arg domain_base)
