@@ -45,7 +45,7 @@ struct RouterOptions {
   // neighbour's report only if it has other neighbours to tell.
   double link_state_period_s = 2.0;
   double link_state_min_interval_s = 0.2;
-  double link_state_change_quality = 0.2;
+  double link_state_change_quality = 0.5;
   double link_state_max_age_s = 5.0;
   RouteOptions routes;
   RetransmitOptions retransmit;
