@@ -50,6 +50,7 @@ components:
            "$(eval $(arg domain_base) + $(arg robots))", --all, --exclude, ".*/camera/image$",
            --quiet]
     dds: $(arg station_dds)
+    enclave: /bag
     enabled: $(arg record)
   - name: station
     executable: saviour-station
@@ -59,6 +60,7 @@ components:
     domain: $(arg domain_base)
     dds: $(arg station_dds)
     wait_for: [{topic: /clock}]
+    enclave: /station/comstation
     enabled: $(arg station)
   - name: station_routing
     executable: saviour-routing
@@ -68,6 +70,7 @@ components:
     domain: $(arg domain_base)
     dds: $(arg station_dds)
     wait_for: [{topic: /clock}]
+    enclave: /station/routing
     respawn: true
 
 robots: $(arg robots)
