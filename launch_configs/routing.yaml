@@ -20,6 +20,9 @@ robots:
   - {topic: "/{self}/camera/image/compressed", type: sensor_msgs/msg/CompressedImage,
      qos: sensor_data, class: latest_only, period_s: 1, max_age_s: 2, priority: 4,
      to: [station]}
+  - {topic: "/{self}/navigation/markers", type: visualization_msgs/msg/MarkerArray,
+     qos: sensor_data, class: latest_only, period_s: 1, max_age_s: 2, priority: 4,
+     to: [station]}
 station:
   - {topic: "/{robot}/command", type: saviour_msgs/msg/OperatorCommand, qos: command,
      class: must_deliver, to: ["{robot}"]}

@@ -53,19 +53,20 @@ enclaves:
               /*/status, /*/victims, /station/victims]
     subscribe: [/clock, /air/frames, /sim/signal_matrix, /<robot>/pose, /<robot>/map_segments,
                 /<robot>/segment_map, /<robot>/victims, /<robot>/status,
-                /<robot>/camera/image/compressed]
+                /<robot>/camera/image/compressed, /<robot>/navigation/markers]
 
   # The station's radio: it may also drive any robot (an operator's stop).
   /station/routing:
     publish: [/air/frames, /*/pose, /*/map_segments, /*/segment_map, /*/victims, /*/status,
-              /*/camera/image/compressed, /*/links, /station/routes, /*/cmd_vel]
+              /*/camera/image/compressed, /*/navigation/markers, /*/links, /station/routes,
+              /*/cmd_vel]
     subscribe: [/clock, /air/frames, /sim/signal_matrix, /*/command, /*/teleop,
                 /station/victims]
 
   /station/comstation:
     publish: [/*/command, /*/teleop, /station/victims, /station/map, /station/markers]
     subscribe: [/clock, /*/pose, /*/map_segments, /*/segment_map, /*/victims, /*/status,
-                /*/camera/image/compressed, /*/links, /station/routes]
+                /*/camera/image/compressed, /*/navigation/markers, /*/links, /station/routes]
 
   # A team member at the station with the command-line tools: reads everything, orders robots.
   /station/operator:

@@ -21,7 +21,7 @@ RobotStatusInfo FromRobotStatus(const saviour_msgs::msg::RobotStatus& msg);
 VictimObservation FromVictimReport(const saviour_msgs::msg::VictimReport& msg);
 std::vector<Link> FromLinkReport(const saviour_msgs::msg::LinkReport& msg);
 // The simulator's radio state as each node's measured links (its row, links above the cutoff):
-// what routing would report, for the temporary --direct mode only.
+// what routing would report, for the --direct debugging mode only.
 std::map<std::string, std::vector<Link>> LinksFromSignalMatrix(
     const saviour_msgs::msg::SignalMatrix& msg);
 std::vector<Route> FromRouteTable(const saviour_msgs::msg::RouteTable& msg);

@@ -2,7 +2,7 @@
 //
 //   saviour station run --domain 10 --robots robot1,robot2 [--http 127.0.0.1:8080]
 //       [--token T] [--photos-dir DIR] [--unknown-start robot2] [--use-sim-time]
-//       [--direct robot1=11,robot2=12]   # TEMPORARY: bypasses the radio (see below)
+//       [--direct robot1=11,robot2=12]   # debugging: bypasses the radio (see below)
 //
 // `run` takes the standard node arguments too (--dds, --qos-file, -p, --log-level).
 // --direct reads and writes each listed robot's topics on its onboard domain instead of the
@@ -154,7 +154,7 @@ int Run(const RunArguments& args, const std::vector<std::string>& extras) {
               node.node().domain_id(), node.node().use_sim_time() ? " (sim time)" : "",
               options.state.robots.size(), web.address.c_str(), server.value()->port());
   for (const auto& [robot, domain] : options.direct) {
-    std::printf("TEMPORARY --direct: %s read on its onboard domain %d (bypasses the radio)\n",
+    std::printf("--direct (debugging): %s read on its onboard domain %d (bypasses the radio)\n",
                 robot.c_str(), domain);
   }
   std::fflush(stdout);
@@ -178,8 +178,9 @@ int main(int argc, char** argv) {
   run->add_option("--photos-dir", args.photos_dir, "Where victim snapshots are saved");
   run->add_option("--unknown-start", args.unknown_start,
                   "Robots whose start pose is unknown: aligned to the others' map");
-  run->add_option("--direct", args.direct,
-                  "TEMPORARY radio bypass: robot=domain,... read each robot on its onboard domain");
+  run->add_option(
+      "--direct", args.direct,
+      "Radio bypass for debugging: robot=domain,... read each robot on its onboard domain");
   run->add_option("--web-root", args.web_root, "Folder of the web page");
   run->add_option("--station-position", args.station_position,
                   "X Y of the station in the map frame (to draw its radio links)")

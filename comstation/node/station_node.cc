@@ -46,7 +46,7 @@ void StationNode::Bad(const std::string& what) {
   if (n <= 10 || n % 100 == 0) node_->logger().Warn("ignored: {} (bad inputs so far: {})", what, n);
 }
 
-Status StationNode::AttachRobot(dds::Node& node, const std::string& robot, bool direct) {
+Status StationNode::AttachRobot(dds::Node& node, const std::string& robot) {
   const std::string ns = "/" + robot + "/";
   auto keep = [this](auto result) -> Status {
     if (!result.ok()) return result.status();
@@ -132,8 +132,8 @@ Status StationNode::AttachRobot(dds::Node& node, const std::string& robot, bool 
           state_.OnLinks(msg.robot_id(), FromLinkReport(msg));
         }));
   }
-  if (s.ok() && direct) {
-    // Onboard only (not routed): navigation's force arrows, for the robot's panel.
+  if (s.ok()) {
+    // Navigation's force arrows for the robot's panel (routed at 1 Hz, images' priority).
     s = keep(node.CreateSubscription<visualization_msgs::msg::MarkerArray>(
         ns + "navigation/markers", "sensor_data",
         [this, robot](const visualization_msgs::msg::MarkerArray& msg, auto&) {
@@ -179,17 +179,17 @@ Status StationNode::Init() {
   for (const std::string& robot : options_.state.robots) {
     auto direct = options_.direct.find(robot);
     if (direct == options_.direct.end()) {
-      if (Status s = AttachRobot(*node_, robot, false); !s.ok()) return s;
+      if (Status s = AttachRobot(*node_, robot); !s.ok()) return s;
       continue;
     }
-    // TEMPORARY radio bypass: this robot's topics on its onboard domain.
+    // The radio bypass (debugging): this robot's topics on its onboard domain.
     dds::NodeOptions onboard = station;
     onboard.name = "station_direct_" + robot;
     onboard.domain_id = direct->second;
     auto robot_node = dds::Node::Create(onboard);
     if (!robot_node.ok()) return robot_node.status();
     node_->executor().Add(*robot_node.value());
-    if (Status s = AttachRobot(*robot_node.value(), robot, true); !s.ok()) return s;
+    if (Status s = AttachRobot(*robot_node.value(), robot); !s.ok()) return s;
     auto victims = robot_node.value()->CreatePublisher<saviour_msgs::msg::VictimReport>(
         "/station/victims", "events");
     if (!victims.ok()) return victims.status();
@@ -198,8 +198,8 @@ Status StationNode::Init() {
   }
   if (Status s = AttachNetwork(*node_); !s.ok()) return s;
   if (!options_.direct.empty()) {
-    // TEMPORARY radio bypass: without routing there are no link reports, so the network view
-    // shows the simulator's radio state (what each node's routing would measure) instead.
+    // The radio bypass has no link reports, so the network view shows the simulator's radio
+    // state (what each node's routing would measure) instead.
     auto matrix = node_->CreateSubscription<saviour_msgs::msg::SignalMatrix>(
         "/sim/signal_matrix", "state", [this](const saviour_msgs::msg::SignalMatrix& msg, auto&) {
           ++counters_.links;

@@ -4,8 +4,8 @@
 // the operator's orders (/<robot>/command, /<robot>/teleop), victim decisions
 // (/station/victims), the merged map (/station/map, 0.5 Hz) and markers (/station/markers).
 //
-// TEMPORARY radio bypass (`direct`): until routing carries these topics to the station, the
-// station may instead join each robot's onboard domain with one extra dds::Node per robot and
+// Radio bypass (`direct`): instead of the station domain, where routing delivers these topics,
+// the station may join each robot's onboard domain with one extra dds::Node per robot and
 // read/write that robot's topics there. It is a debugging aid that skips the radio model
 // entirely; the code for it is AttachRobot() on a per-robot node, nothing else.
 //
@@ -31,7 +31,7 @@ namespace saviour::comstation {
 struct StationNodeOptions {
   dds::NodeOptions node;  // the station domain
   StationStateOptions state;
-  std::map<std::string, int> direct;  // TEMPORARY radio bypass: robot -> onboard domain;
+  std::map<std::string, int> direct;  // radio bypass for debugging: robot -> onboard domain;
                                       // links then come from /sim/signal_matrix
   double map_rate_hz = 0.5;
   double markers_rate_hz = 1.0;
@@ -62,7 +62,7 @@ class StationNode {
   };
   explicit StationNode(const StationNodeOptions& options);
   Status Init();
-  Status AttachRobot(dds::Node& node, const std::string& robot, bool direct);
+  Status AttachRobot(dds::Node& node, const std::string& robot);
   Status AttachNetwork(dds::Node& node);
   void Bad(const std::string& what);
   void PublishMap();
@@ -74,7 +74,7 @@ class StationNode {
   StationNodeOptions options_;
   StationState state_;
   std::unique_ptr<dds::Node> node_;
-  std::vector<std::unique_ptr<dds::Node>> direct_nodes_;  // TEMPORARY radio bypass
+  std::vector<std::unique_ptr<dds::Node>> direct_nodes_;  // the radio bypass (debugging)
   std::vector<std::shared_ptr<void>> subscriptions_;
   std::map<std::string, RobotLink> links_;
   std::vector<std::shared_ptr<dds::Publisher<saviour_msgs::msg::VictimReport>>> victim_pubs_;

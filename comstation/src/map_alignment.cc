@@ -167,6 +167,7 @@ Result<Alignment> AlignSegments(const std::vector<Segment>& robot,
 
   Alignment best;
   double best_score = 1e18;
+  std::vector<std::pair<double, Rigid2>> candidates;  // best placement per rotation tried
   for (int shift : peaks) {
     for (double flip : {0.0, M_PI}) {
       const double yaw = WrapAngle(shift * M_PI / kBins + flip);
@@ -202,10 +203,26 @@ Result<Alignment> AlignSegments(const std::vector<Segment>& robot,
           }
         }
       }
+      candidates.emplace_back(score, t);
       if (score < best_score) {
         best_score = score;
         best.reference_from_robot = t;
       }
+    }
+  }
+  // A map seen from a few walls often fits as well turned by 90 or 180 degrees (rooms are
+  // alike): a placement elsewhere that scores nearly as well means "not yet", not a guess.
+  for (const auto& [score, t] : candidates) {
+    const double moved = (t.translation - best.reference_from_robot.translation).norm();
+    const double turned = std::abs(WrapAngle(t.yaw_rad - best.reference_from_robot.yaw_rad));
+    if ((moved > options.distinct_translation_m || turned > options.distinct_rotation_rad) &&
+        score < best_score * options.ambiguity_ratio + options.resolution_m * 0.5) {
+      char reason[200];
+      std::snprintf(reason, sizeof reason,
+                    "ambiguous alignment yet: placements %.1f m / %.2f rad apart fit about as "
+                    "well (%.3f against %.3f m)",
+                    moved, turned, score, best_score);
+      return Status::Error(reason);
     }
   }
   best.reference_from_robot.yaw_rad = WrapAngle(best.reference_from_robot.yaw_rad);

@@ -58,6 +58,19 @@ TEST(MapAlignmentTest, RecoversAnOffsetWithAHalfTurn) {
   EXPECT_NEAR(WrapAngle(result.value().reference_from_robot.yaw_rad - truth.yaw_rad), 0.0, 0.02);
 }
 
+TEST(MapAlignmentTest, RefusesAMapThatFitsTurnedAsWell) {
+  // A robot that has seen only one corner of a square room: it fits each of the four corners.
+  auto s = [](double x0, double y0, double x1, double y1) {
+    return Segment{Vec2(x0, y0), Vec2(x1, y1), 1.0};
+  };
+  const std::vector<Segment> room = {s(0, 0, 8, 0), s(8, 0, 8, 8), s(8, 8, 0, 8), s(0, 8, 0, 0)};
+  const std::vector<Segment> corner = {s(1, 1, 5, 1), s(1, 1, 1, 5)};
+  auto result = AlignSegments(corner, room);
+  ASSERT_FALSE(result.ok());
+  EXPECT_NE(result.status().message().find("ambiguous"), std::string::npos)
+      << result.status().message();
+}
+
 TEST(MapAlignmentTest, RefusesTooLittleMapAndUnrelatedMaps) {
   auto tiny = AlignSegments({Segment{Vec2(0, 0), Vec2(1, 0), 1.0}}, Building());
   EXPECT_FALSE(tiny.ok());

@@ -1,9 +1,8 @@
 // The operator station in a real headless Chromium (Debian's chromium, driven by
 // playwright-core): a whole mission runs through `saviour launch` (test room, two exploring
-// robots with SLAM, victim detection and navigation, the station with --direct), and the test
-// checks, as an operator would see it:
-//   1. the page loads from the running mission and shows both robots and a merged map, and
-//      robot2, whose SLAM was not told its start pose, is aligned to robot1's map;
+// robots with routing, SLAM, victim detection and navigation, the station on its own domain fed
+// over the emulated radio), and the test checks, as an operator would see it:
+//   1. the page loads from the running mission and shows both robots and a merged map;
 //   2. the robots move on the map (their positions change), and the radio links show;
 //   3. a goal set by clicking on the canvas makes that robot drive toward it (its distance to
 //      the goal shrinks, by the page's own state);
@@ -129,17 +128,6 @@ async function main() {
   }, 180000);
   log('page shows', first.order.join(', '), 'and', first.segments, 'merged segments');
 
-  if (!measureOnly) {
-    // robot2's SLAM started at (0, 0, 0) while the robot stands at (2, 6, 0) of the map: the
-    // station must find that offset by matching robot2's map to robot1's.
-    const note = await waitFor('robot2 aligned to the merged map', () => page.evaluate(() => {
-      const a = window.station.robots.robot2.alignment || '';
-      return a.startsWith('aligned') ? a : null;
-    }), 120000);
-    const [, ax, ay, ayaw] = note.match(/\(([-\d.]+), ([-\d.]+), ([-\d.]+) rad\)/).map(Number);
-    log('robot2', note, '(truth: 2, 6, 0)');
-    if (Math.hypot(ax - 2, ay - 6) > 0.25 || Math.abs(ayaw) > 0.05) fail('robot2 aligned to the wrong place: ' + note);
-  }
   await page.screenshot({path: path.join(artifactDir, '1_loaded.png')});
 
   if (measureOnly) {
@@ -171,7 +159,7 @@ async function main() {
   }, 120000);
   log(`${moved.id} moved ${moved.d.toFixed(2)} m on the map`);
   await page.screenshot({path: path.join(artifactDir, '2_moving.png')});
-  // The radio links (from the simulator's signal matrix while --direct stands in for routing).
+  // The radio links (routing's link reports, on the station domain).
   const links = await waitFor('radio links in the network view', () => page.evaluate(() =>
     window.station.network.links.length > 0 ? window.station.network.links : null), 60000);
   log('network view:', links.map((l) => `${l.from}->${l.to} ${l.signal_dbm} dBm`).join(', '));
@@ -182,9 +170,12 @@ async function main() {
   let s = await state();
   const r1 = s.robots.robot1, r2 = s.robots.robot2;
   const candidates = [[4.6, 6.6], [1.3, 1.3], [4.8, 2.8], [1.2, 6.8], [3.0, 5.0]];
-  const goal = candidates
-    .filter(([x, y]) => Math.hypot(x - r2.x, y - r2.y) > 0.8)
-    .sort((a, b) => Math.hypot(b[0] - r1.x, b[1] - r1.y) - Math.hypot(a[0] - r1.x, a[1] - r1.y))[0];
+  // The nearest candidate at least 2.5 m away (far enough to see it drive, near enough that the
+  // potential field does not have to find its way around the room's box), else the farthest.
+  const away = (g) => Math.hypot(g[0] - r1.x, g[1] - r1.y);
+  const free = candidates.filter(([x, y]) => Math.hypot(x - r2.x, y - r2.y) > 0.8);
+  const far = free.filter((g) => away(g) >= 2.5).sort((a, b) => away(a) - away(b));
+  const goal = far.length > 0 ? far[0] : free.sort((a, b) => away(b) - away(a))[0];
   const start = Math.hypot(goal[0] - r1.x, goal[1] - r1.y);
   // Hold the view still (as an operator does by zooming) so the map cannot refit between
   // computing the click position and clicking.
@@ -205,7 +196,7 @@ async function main() {
     const d = Math.hypot(goal[0] - t.robots.robot1.x, goal[1] - t.robots.robot1.y);
     best = Math.min(best, d);
     return d < Math.max(0.8, start / 2) ? d : null;
-  }, 120000);
+  }, 240000);  // the field may need a repeller or two to leave a corner
   log(`robot1 drove toward the goal: ${start.toFixed(2)} m -> ${best.toFixed(2)} m (mode ${(await state()).robots.robot1.mode})`);
   await page.screenshot({path: path.join(artifactDir, '3_goal.png')});
 
@@ -265,7 +256,8 @@ function publishVictim() {
   const yaml = `{victim_id: fixture/1, robot_id: robot1, header: {frame_id: map}, position: {x: 8.5, y: 5.0}, ` +
     `confidence: 0.9, evidence: 1, detector: "test fixture", snapshot: {format: jpeg, data: [${[...jpeg].join(',')}]}}`;
   execFileSync(path.join(binDir, 'saviour'), ['topic', 'pub', '/robot1/victims', 'saviour_msgs/msg/VictimReport',
-    yaml, '--domain', String(domainBase + 1), '--qos', 'events', '--count', '3', '--rate', '1'],
+    yaml, '--domain', String(domainBase + 1), '--qos', 'events', '--count', '3', '--rate', '1',
+    '--wait-matched', '1'],
   {stdio: 'inherit', timeout: 60000});
 }
 

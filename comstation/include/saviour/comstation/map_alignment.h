@@ -30,6 +30,11 @@ struct AlignmentOptions {
   // the mean, decides.
   double min_inlier_fraction = 0.5;
   double max_mean_distance_m = 0.3;
+  // Refused as ambiguous while another placement at least this far away (translation or
+  // rotation) scores within this ratio of the best one.
+  double distinct_translation_m = 0.5;
+  double distinct_rotation_rad = 0.3;
+  double ambiguity_ratio = 1.5;
 };
 
 struct Alignment {
