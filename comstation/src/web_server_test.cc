@@ -7,6 +7,8 @@
 #include <boost/beast/core.hpp>
 #include <boost/beast/http.hpp>
 #include <boost/beast/websocket.hpp>
+#include <mutex>
+#include <vector>
 
 namespace saviour::comstation {
 namespace {
@@ -32,6 +34,10 @@ struct Fixture {
       ++orders;
       return {{"ok", true}};
     };
+    handlers.log = [this](const std::string& line) {
+      std::lock_guard<std::mutex> lock(log_mutex);
+      log.push_back(line);
+    };
     handlers.file = [](const std::string& path) -> std::optional<HttpFile> {
       if (path == "/state.json") return HttpFile{"application/json", "{}"};
       return std::nullopt;
@@ -45,7 +51,16 @@ struct Fixture {
     o.robots = {"robot1", "robot2"};
     return o;
   }
+  bool Logged(const std::string& text) {
+    std::lock_guard<std::mutex> lock(log_mutex);
+    for (const auto& line : log) {
+      if (line.find(text) != std::string::npos) return true;
+    }
+    return false;
+  }
   StationState state;
+  std::mutex log_mutex;
+  std::vector<std::string> log;
   std::unique_ptr<WebServer> server;
   int orders = 0;
 };
@@ -155,6 +170,7 @@ TEST(WebServerTest, OtherAddressesNeedTheToken) {
   client.Read();
   client.Send(R"({"id":1,"op":"stop","robot":"all","token":"guess"})");
   EXPECT_EQ(client.ReadType("reply")["ok"], false);
+  EXPECT_TRUE(f.Logged("order refused: wrong or missing token"));  // failed attempts are logged
   client.Send(R"({"id":2,"op":"stop","robot":"all","token":"s3cret"})");
   EXPECT_EQ(client.ReadType("reply")["ok"], true);
   EXPECT_EQ(f.orders, 1);
