@@ -392,11 +392,11 @@ class Loader {
   }
 
   Status ReadComponent(const YAML::Node& node, const Scope& scope) {
-    Status status = CheckKeys(node, scope,
-                              {"name", "executable", "args", "namespace", "domain", "parameters",
-                               "env", "dds", "qos_file", "output", "required", "respawn",
-                               "respawn_delay", "respawn_max", "host", "wait_for", "enabled",
-                               "enclave"});
+    Status status =
+        CheckKeys(node, scope,
+                  {"name", "executable", "args", "namespace", "domain", "parameters", "env", "dds",
+                   "qos_file", "output", "required", "respawn", "respawn_delay", "respawn_max",
+                   "host", "wait_for", "enabled", "enclave"});
     if (!status.ok()) return status;
     if (node["enabled"]) {  // e.g. enabled: $(arg record): false leaves the component out
       Result<bool> enabled = Bool(node["enabled"], scope, "enabled");
