@@ -337,7 +337,15 @@ Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription, const
       DdsName(subscription->topic_), subscription->type_, qos, std::move(on_data),
       EventSink(subscription->topic_, subscription->counters_));
   if (!reader.ok()) return SecurityHint(reader.status(), "subscribe to", subscription->topic_);
-  subscription->reader_ = std::move(reader).value();
+  if (options.run_on_receive_thread) {
+    // Samples may arrive on a receive thread before the reader is stored (Execute() skips
+    // them then): store it under the same lock and take what is already waiting.
+    std::lock_guard<std::mutex> lock(subscription->inline_mutex_);
+    subscription->reader_ = std::move(reader).value();
+    subscription->Execute();
+  } else {
+    subscription->reader_ = std::move(reader).value();
+  }
   return Status();
 }
 

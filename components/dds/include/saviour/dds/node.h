@@ -143,6 +143,7 @@ class Subscription : public SubscriptionBase {
       : SubscriptionBase(std::move(topic), type), callback_(std::move(callback)) {}
 
   void Execute() override {
+    if (!reader_) return;  // data announced before Attach() stored the reader
     SampleInfo info;
     while (reader_->TakeNext(&sample_, &info)) callback_(sample_, info);
   }
