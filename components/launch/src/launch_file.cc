@@ -396,7 +396,7 @@ class Loader {
         CheckKeys(node, scope,
                   {"name", "executable", "args", "namespace", "domain", "parameters", "env", "dds",
                    "qos_file", "output", "required", "respawn", "respawn_delay", "respawn_max",
-                   "host", "wait_for", "enabled", "enclave"});
+                   "host", "wait_for", "enabled", "enclave", "on_shutdown"});
     if (!status.ok()) return status;
     if (node["enabled"]) {  // e.g. enabled: $(arg record): false leaves the component out
       Result<bool> enabled = Bool(node["enabled"], scope, "enabled");
@@ -475,7 +475,8 @@ class Loader {
       component.output = output.value();
     }
     for (auto [key, field] :
-         {std::pair{"required", &component.required}, std::pair{"respawn", &component.respawn}}) {
+         {std::pair{"required", &component.required}, std::pair{"respawn", &component.respawn},
+          std::pair{"on_shutdown", &component.on_shutdown}}) {
       if (!node[key]) continue;
       Result<bool> value = Bool(node[key], scope, key);
       if (!value.ok()) return value.status();
@@ -485,6 +486,11 @@ class Loader {
       return Error(
           node, scope,
           "component '" + component.name + "': 'required' and 'respawn' exclude each other");
+    }
+    if (component.on_shutdown && (component.required || component.respawn)) {
+      return Error(node, scope,
+                   "component '" + component.name +
+                       "': an 'on_shutdown' component can be neither 'required' nor 'respawn'");
     }
     if (node["respawn_delay"]) {
       Result<double> delay = Number(node["respawn_delay"], scope, "respawn_delay");

@@ -250,6 +250,9 @@ TEST_F(LaunchFileTest, EveryMistakeIsReportedWithItsLocation) {
   EXPECT_THAT(
       ErrorOf("components:\n  - {name: a, executable: /bin/true, required: true, respawn: true}\n"),
       HasSubstr("'required' and 'respawn' exclude each other"));
+  EXPECT_THAT(ErrorOf("components:\n  - {name: a, executable: /bin/true, on_shutdown: true, "
+                      "respawn: true}\n"),
+              HasSubstr("an 'on_shutdown' component can be neither 'required' nor 'respawn'"));
   EXPECT_THAT(ErrorOf("hosts: {station: {}}\ncomponents:\n"
                       "  - {name: a, executable: /bin/true, host: robot9}\n"),
               HasSubstr("host 'robot9' is not under 'hosts:'"));

@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/signalfd.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -14,6 +15,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "saviour/launch/network_config.h"
@@ -56,6 +58,23 @@ int ExitCode(int status) {
   return 1;
 }
 
+double CpuSeconds(const rusage& usage) {
+  return static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
+
+std::string Fixed(double value, int decimals) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.*f", decimals, value);
+  return text;
+}
+
+// "exited with code 0 (cpu 12.3 s, peak memory 45 MB)"
+std::string DescribeRun(int status, const rusage& usage) {
+  return DescribeExit(status) + " (cpu " + Fixed(CpuSeconds(usage), 1) + " s, peak memory " +
+         Fixed(static_cast<double>(usage.ru_maxrss) / 1024.0, 0) + " MB)";
+}
+
 }  // namespace
 
 class Supervisor::Impl {
@@ -84,6 +103,11 @@ class Supervisor::Impl {
     int starts = 0;
     int last_status = 0;
     Clock::time_point respawn_at;
+    // What its runs used, summed over respawns (from wait4).
+    Clock::time_point started_at;
+    double run_s = 0;
+    double cpu_s = 0;
+    long peak_rss_kb = 0;
   };
 
   bool Prepare();
@@ -91,8 +115,10 @@ class Supervisor::Impl {
   void HandleOutput(Process* process);
   void EmitLine(Process* process, const std::string& line);
   void Say(const std::string& message);
+  void Loop();
   void ReapChildren();
-  void OnExit(Process* process, int status);
+  void OnExit(Process* process, int status, const rusage& usage);
+  void WriteUsage() const;
   void BeginShutdown(const std::string& why, int exit_code);
   void EscalateShutdown();
   bool StartPending();
@@ -104,6 +130,7 @@ class Supervisor::Impl {
   LaunchDescription description_;
   SupervisorOptions options_;
   std::vector<Process> processes_;
+  std::vector<Process> on_shutdown_;  // started once every one of processes_ has ended
   HostNetworkConfig network_;
   std::map<std::string, std::string> host_environment_;  // points at the files written
   std::ofstream launch_log_;
@@ -113,6 +140,7 @@ class Supervisor::Impl {
   int shutdown_step_ = 0;  // 0 = SIGINT sent, 1 = SIGTERM sent, 2 = SIGKILL sent
   Clock::time_point next_escalation_;
   int exit_code_ = 0;
+  int signal_fd_ = -1;
 };
 
 Supervisor::Supervisor(LaunchDescription description, SupervisorOptions options)
@@ -168,7 +196,7 @@ bool Supervisor::Impl::Prepare() {
     if (process.spec.output != OutputMode::kScreen) {
       process.log.open(FilePath(file_stem + ".log"), std::ios::app);
     }
-    processes_.push_back(std::move(process));
+    (process.spec.on_shutdown ? on_shutdown_ : processes_).push_back(std::move(process));
   }
   if (processes_.empty()) {
     Say("nothing to start" +
@@ -266,6 +294,7 @@ bool Supervisor::Impl::Start(Process* process) {
   process->output_fd = pipe_fds[0];
   process->state = State::kRunning;
   process->starts++;
+  process->started_at = Clock::now();
   std::string command;
   for (const std::string& s : argv_strings) command += (command.empty() ? "" : " ") + s;
   Say("started " + process->spec.name + " (pid " + std::to_string(pid) + "): " + command);
@@ -309,24 +338,28 @@ void Supervisor::Impl::HandleOutput(Process* process) {
 
 void Supervisor::Impl::ReapChildren() {
   int status = 0;
+  rusage usage{};
   pid_t pid;
-  while ((pid = waitpid(-1, &status, WNOHANG)) > 0) {
+  while ((pid = wait4(-1, &status, WNOHANG, &usage)) > 0) {
     for (Process& process : processes_) {
-      if (process.pid == pid && process.state == State::kRunning) OnExit(&process, status);
+      if (process.pid == pid && process.state == State::kRunning) OnExit(&process, status, usage);
     }
   }
 }
 
-void Supervisor::Impl::OnExit(Process* process, int status) {
+void Supervisor::Impl::OnExit(Process* process, int status, const rusage& usage) {
   // Whatever it (or its group) still had in the pipe belongs to this run.
   if (process->output_fd >= 0) HandleOutput(process);
   const pid_t group = process->pid;
   process->pid = -1;
   process->last_status = status;
+  process->run_s += SecondsSince(process->started_at);
+  process->cpu_s += CpuSeconds(usage);
+  process->peak_rss_kb = std::max(process->peak_rss_kb, usage.ru_maxrss);
   const ComponentSpec& spec = process->spec;
   if (stopping_) {
     process->state = State::kEnded;
-    Say(spec.name + " " + DescribeExit(status));
+    Say(spec.name + " " + DescribeRun(status, usage));
     return;
   }
   // Anything the component left in its process group goes with it.
@@ -347,7 +380,7 @@ void Supervisor::Impl::OnExit(Process* process, int status) {
     return;
   }
   process->state = State::kEnded;
-  Say(spec.name + " " + DescribeExit(status) +
+  Say(spec.name + " " + DescribeRun(status, usage) +
       (spec.respawn ? " (no respawn left: " + std::to_string(restarts) + " done)" : ""));
 }
 
@@ -425,6 +458,21 @@ bool Supervisor::Impl::AnyAlive() const {
   return next_to_start_ < processes_.size() && !stopping_;
 }
 
+void Supervisor::Impl::WriteUsage() const {
+  nlohmann::json components = nlohmann::json::array();
+  for (const Process& process : processes_) {
+    components.push_back({{"name", process.spec.name},
+                          {"starts", process.starts},
+                          {"exit_code", process.starts > 0 ? ExitCode(process.last_status) : -1},
+                          {"run_s", process.run_s},
+                          {"cpu_s", process.cpu_s},
+                          {"cpu_percent", process.run_s > 0 ? 100 * process.cpu_s / process.run_s : 0},
+                          {"peak_rss_mb", static_cast<double>(process.peak_rss_kb) / 1024.0}});
+  }
+  std::ofstream(FilePath("components.json")) << nlohmann::json{{"components", components}}.dump(2)
+                                             << "\n";
+}
+
 int Supervisor::Impl::Run() {
   if (!Prepare()) return 1;
   sigset_t signals, previous;
@@ -433,8 +481,38 @@ int Supervisor::Impl::Run() {
   sigaddset(&signals, SIGTERM);
   sigaddset(&signals, SIGCHLD);
   sigprocmask(SIG_BLOCK, &signals, &previous);
-  const int signal_fd = signalfd(-1, &signals, SFD_CLOEXEC | SFD_NONBLOCK);
+  signal_fd_ = signalfd(-1, &signals, SFD_CLOEXEC | SFD_NONBLOCK);
 
+  Loop();
+  WriteUsage();
+  if (!on_shutdown_.empty()) {
+    // The second phase: the on_shutdown components, with a fresh shutdown state (Ctrl-C now
+    // stops them). A failure among them fails a launch that had succeeded.
+    const int first_exit_code = exit_code_;
+    std::vector<Process> ended = std::move(processes_);
+    processes_ = std::move(on_shutdown_);
+    next_to_start_ = 0;
+    waiting_since_ = Clock::now();
+    stopping_ = false;
+    shutdown_step_ = 0;
+    exit_code_ = 0;
+    std::string names;
+    for (const Process& process : processes_) names += (names.empty() ? "" : ", ") + process.spec.name;
+    Say("running the on_shutdown components: " + names);
+    Loop();
+    exit_code_ = first_exit_code != 0 ? first_exit_code : exit_code_;
+    ended.insert(ended.end(), std::make_move_iterator(processes_.begin()),
+                 std::make_move_iterator(processes_.end()));
+    processes_ = std::move(ended);
+  }
+  close(signal_fd_);
+  sigprocmask(SIG_SETMASK, &previous, nullptr);
+  Say("done; logs in " + options_.run_dir);
+  return exit_code_;
+}
+
+void Supervisor::Impl::Loop() {
+  const int signal_fd = signal_fd_;
   StartPending();
   while (AnyAlive()) {
     std::vector<pollfd> fds;
@@ -488,10 +566,6 @@ int Supervisor::Impl::Run() {
     exit_code_ = all_zero ? 0 : 1;
     Say(std::string("every component has ended") + (all_zero ? "" : " (some with errors)"));
   }
-  close(signal_fd);
-  sigprocmask(SIG_SETMASK, &previous, nullptr);
-  Say("done; logs in " + options_.run_dir);
-  return exit_code_;
 }
 
 }  // namespace saviour::launch

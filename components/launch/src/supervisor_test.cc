@@ -10,6 +10,7 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
@@ -136,6 +137,51 @@ TEST_F(SupervisorTest, RequiredExitEndsTheLaunchAndStopsTheOthers) {
   const pid_t worker = PidFrom("worker.pid");
   ASSERT_GT(worker, 0);
   EXPECT_FALSE(Alive(worker));
+}
+
+TEST_F(SupervisorTest, OnShutdownComponentsRunAfterEveryOtherHasEnded) {
+  Add("worker", "exec sleep 60");
+  ComponentSpec& boss = Add("boss", "sleep 0.3; touch " + (dir_ / "boss.done").string());
+  boss.required = true;
+  // It sees what the others left behind, and only after they are gone.
+  ComponentSpec& report = Add("report", "test -e " + (dir_ / "boss.done").string() +
+                                            " && test -e " + (dir_ / "components.json").string() +
+                                            " && echo report written");
+  report.on_shutdown = true;
+  Supervisor supervisor(description_, Options());
+  EXPECT_EQ(supervisor.Run(), 0);
+  EXPECT_EQ(supervisor.starts("report"), 1);
+  EXPECT_THAT(Screen(), HasSubstr("running the on_shutdown components: report"));
+  EXPECT_THAT(Screen(), HasSubstr("[report] report written"));
+  EXPECT_THAT(Screen(), HasSubstr("report exited with code 0"));
+}
+
+TEST_F(SupervisorTest, AFailingOnShutdownComponentFailsTheLaunch) {
+  Add("worker", "true");
+  ComponentSpec& report = Add("report", "exit 2");
+  report.on_shutdown = true;
+  Supervisor supervisor(description_, Options());
+  EXPECT_EQ(supervisor.Run(), 1);
+}
+
+TEST_F(SupervisorTest, WritesEachComponentsCpuAndMemory) {
+  // A busy loop of about 0.3 s of CPU, and an idle sleeper.
+  Add("busy", "i=0; while [ $i -lt 200000 ]; do i=$((i+1)); done");
+  Add("idle", "sleep 0.2");
+  Supervisor supervisor(description_, Options());
+  EXPECT_EQ(supervisor.Run(), 0);
+  const nlohmann::json usage = nlohmann::json::parse(ReadFile(dir_ / "components.json"));
+  ASSERT_EQ(usage["components"].size(), 2u);
+  const nlohmann::json& busy = usage["components"][0];
+  const nlohmann::json& idle = usage["components"][1];
+  EXPECT_EQ(busy["name"], "busy");
+  EXPECT_EQ(busy["exit_code"], 0);
+  EXPECT_GT(busy["peak_rss_mb"].get<double>(), 0.0);
+  // CPU time, not wall time: the loop uses some, the sleeper next to none.
+  EXPECT_GT(busy["cpu_s"].get<double>(), idle["cpu_s"].get<double>());
+  EXPECT_GT(idle["run_s"].get<double>(), 0.1);
+  EXPECT_THAT(Screen(), ::testing::ContainsRegex("busy exited with code 0 \\(cpu [0-9.]+ s, peak "
+                                                 "memory [0-9]+ MB\\)"));
 }
 
 TEST_F(SupervisorTest, EscalatesToSigkillForProcessesThatIgnoreSignals) {

@@ -42,6 +42,9 @@ struct ComponentSpec {
   std::string enclave;   // DDS Security identity when the launch is secured: "/robot1/slam"
   OutputMode output = OutputMode::kBoth;
   bool required = false;  // its exit ends the launch
+  // Starts only once every other component has ended (after a time limit, a required exit or
+  // Ctrl-C alike), e.g. a report over the run's recording; the launch waits for it.
+  bool on_shutdown = false;
   bool respawn = false;
   double respawn_delay_s = 1.0;
   int respawn_max = 5;  // restarts allowed; -1 = no limit
