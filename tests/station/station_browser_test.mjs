@@ -172,8 +172,10 @@ async function main() {
   const candidates = [[4.6, 6.6], [1.3, 1.3], [4.8, 2.8], [1.2, 6.8], [3.0, 5.0]];
   // The nearest candidate at least 2.5 m away (far enough to see it drive, near enough that the
   // potential field does not have to find its way around the room's box), else the farthest.
+  // Not near robot2: the teammate's repulsion would hold robot1 off a goal next to it (a CI
+  // run on a loaded machine timed out so, with robot2 0.9 m from the goal).
   const away = (g) => Math.hypot(g[0] - r1.x, g[1] - r1.y);
-  const free = candidates.filter(([x, y]) => Math.hypot(x - r2.x, y - r2.y) > 0.8);
+  const free = candidates.filter(([x, y]) => Math.hypot(x - r2.x, y - r2.y) > 2.0);
   const far = free.filter((g) => away(g) >= 2.5).sort((a, b) => away(a) - away(b));
   const goal = far.length > 0 ? far[0] : free.sort((a, b) => away(b) - away(a))[0];
   const start = Math.hypot(goal[0] - r1.x, goal[1] - r1.y);
