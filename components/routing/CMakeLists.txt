@@ -19,7 +19,8 @@ saviour_test(routing_unit_test
 saviour_library(saviour_routing_node
   SRCS node/conversion.cc node/routing_node.cc
   INCLUDE_DIR ${CMAKE_CURRENT_SOURCE_DIR}/node
-  PUBLIC_DEPS saviour_routing saviour_dds saviour_dds_registry)
+  PUBLIC_DEPS saviour_routing saviour_dds saviour_dds_registry
+  DEPS nlohmann_json::nlohmann_json)
 saviour_executable(saviour-routing SRCS node/main.cc DEPS saviour_routing_node CLI11::CLI11)
 target_compile_definitions(saviour-routing PRIVATE
   SAVIOUR_DEFAULT_ROUTING_RULES="${CMAKE_SOURCE_DIR}/launch_configs/routing.yaml")

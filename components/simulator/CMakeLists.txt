@@ -7,6 +7,7 @@ saviour_library(saviour_simulator
     src/building_generator.cc
     src/camera.cc
     src/diff_drive.cc
+    src/explorable_area.cc
     src/geometry.cc
     src/laser.cc
     src/odometry.cc
@@ -28,6 +29,7 @@ saviour_test(simulator_unit_test
     src/battery_test.cc
     src/radio_test.cc
     src/world_file_test.cc
+    src/explorable_area_test.cc
     src/building_generator_test.cc
     src/camera_test.cc
     src/simulation_test.cc

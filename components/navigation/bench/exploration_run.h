@@ -46,7 +46,7 @@ struct ExplorationSample {
 
 struct ExplorationResult {
   std::vector<ExplorationSample> samples;
-  double free_area_m2 = 0;  // FreeArea
+  double free_area_m2 = 0;  // simulator::ExplorableArea
   int collisions = 0;
   double goal_reached_s = -1;     // with a goal: when robot 1 got there; -1: never
   double max_pose_error_m = 0;    // SLAM estimate vs truth, worst over robots and scans
@@ -55,12 +55,6 @@ struct ExplorationResult {
   // One line per contact: sim time, robot, true pose, the command it was driving.
   std::vector<std::string> collision_events;
 };
-
-// The free area to explore, as the simulator counts explored area: the coverage-grid cells
-// (cell_m) a laser of range_max_m can sweep from the floor the robots can reach from the
-// first start pose (cell centres joined by unobstructed moves to their 4 neighbours). An
-// explorer that swept everything reads 100 %; the denominator of "% of free area".
-double FreeArea(const simulator::World& world, double cell_m, double range_max_m = 20.0);
 
 Result<ExplorationResult> RunExploration(simulator::World world, const ExplorationOptions& options);
 

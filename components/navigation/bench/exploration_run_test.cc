@@ -16,24 +16,6 @@ simulator::World TestRoom() {
   return world.value();
 }
 
-TEST(FreeAreaTest, CountsTheReachableFloorOfTheTestRoom) {
-  // 10 x 8 m inside the outer walls, both rooms reachable through the open door.
-  const double area = FreeArea(TestRoom(), 0.5);
-  EXPECT_GT(area, 70.0);
-  EXPECT_LE(area, 84.0);
-}
-
-TEST(FreeAreaTest, AClosedDoorKeepsTheRoomBehindItOut) {
-  auto world = simulator::ParseWorld(
-      "name: two_rooms\nrobots:\n  - {id: robot1, pose: [1, 1, 0]}\nwalls:\n"
-      "  - {polyline: [[0, 0], [8, 0], [8, 4], [0, 4]], closed: true}\n"
-      "  - {from: [4, 0], to: [4, 1.5]}\n  - {from: [4, 2.5], to: [4, 4]}\n"
-      "doors:\n  - {id: d, from: [4, 1.5], to: [4, 2.5], open: false}\n",
-      "two_rooms.yaml");
-  ASSERT_TRUE(world.ok()) << world.status().message();
-  EXPECT_NEAR(FreeArea(world.value(), 0.5), 16.0, 0.01);
-}
-
 ExplorationOptions Short(Explorer explorer, PoseSource pose, int robots, double seconds) {
   ExplorationOptions options;
   options.explorer = explorer;

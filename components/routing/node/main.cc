@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <iostream>
 #include <sstream>
 
@@ -65,6 +66,7 @@ int RunNode(const Flags& flags, const std::vector<std::string>& extras) {
                                 std::chrono::system_clock::now().time_since_epoch())
                                 .count() &
                             0x7fffffff);
+  const std::string state_dir = options.state_dir;
   auto node = saviour::routing::RoutingNode::Create(std::move(options));
   if (!node.ok()) {
     std::cerr << "error: " << node.status().message() << "\n";
@@ -77,6 +79,12 @@ int RunNode(const Flags& flags, const std::vector<std::string>& extras) {
   std::fflush(stdout);
   node.value()->node().executor().Spin();
   std::printf("%s", node.value()->Summary().c_str());
+  if (!state_dir.empty()) {
+    const std::string stats_file = state_dir + "/" + flags.id + ".stats.json";
+    std::ofstream stats(stats_file);
+    stats << node.value()->StatsJson();
+    if (!stats) std::fprintf(stderr, "warning: cannot write %s\n", stats_file.c_str());
+  }
   return 0;
 }
 

@@ -40,6 +40,8 @@ class RoutingNode {
   dds::Node& node() { return *node_; }
   const Router& router() const { return *router_; }
   std::string Summary() const;
+  // The same counters as JSON (what `saviour report` reads from <state_dir>/<id>.stats.json).
+  std::string StatsJson() const;
 
  private:
   explicit RoutingNode(RoutingNodeOptions options) : options_(std::move(options)) {}
