@@ -9,6 +9,7 @@
 arguments:
   robots: {default: 3, description: "robots (1..4: each needs a start_robotK)"}
   world: $(dir)/worlds/collapsed_building.yaml
+  textures: {default: $(dir)/textures, description: "victim appearances (victim_*.png) the simulator's camera draws"}
   # Where the mission deploys each robot (x y yaw in the map frame): SLAM starts there.
   start_robot1: "1.2 29.4 0"
   start_robot2: "1.2 30.6 0"
@@ -40,7 +41,7 @@ components:
     executable: saviour-sim
     args: [run, --world, $(arg world), --robots, $(arg robots), --domain-base, $(arg domain_base),
            --real-time-factor, $(arg real_time_factor), --duration, $(arg duration),
-           --seed, $(arg seed)]
+           --seed, $(arg seed), --textures, $(arg textures)]
     dds: $(arg station_dds)
     required: true
   # Everything but raw camera frames (the 1 Hz JPEGs are kept), replayable with saviour bag play.
@@ -51,6 +52,12 @@ components:
            --quiet]
     dds: $(arg station_dds)
     enclave: /bag
+    enabled: $(arg record)
+  # When the mission ends: the report over the recording, in $(run_dir)/report/index.html.
+  - name: report
+    executable: saviour-report
+    args: [$(run_dir), --world, $(arg world)]
+    on_shutdown: true
     enabled: $(arg record)
   - name: station
     executable: saviour-station

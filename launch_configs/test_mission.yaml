@@ -4,6 +4,8 @@ arguments:
   domain_base: 90
   air_domain: "$(eval $(arg domain_base) + 9)"
   robot_dds: fastdds
+  world: {default: $(dir)/worlds/test_room.yaml, description: "a world with the test room's start poses"}
+  air_loss: 0
   duration: 60
   http_port: 8080
   secure: false
@@ -12,12 +14,13 @@ components:
   - include: mission.yaml
     arguments:
       robots: 2
-      world: $(dir)/worlds/test_room.yaml
+      world: $(arg world)
       start_robot1: "2 4 0"
       start_robot2: "2 6 0"
       domain_base: $(arg domain_base)
       air_domain: $(arg air_domain)
       robot_dds: $(arg robot_dds)
+      air_loss: $(arg air_loss)
       real_time_factor: 2
       duration: $(arg duration)
       http_port: $(arg http_port)

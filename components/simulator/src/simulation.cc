@@ -248,7 +248,9 @@ void Simulation::MarkExplored(const Robot& robot) {
   for (int i = 0; i < laser.beams; i += stride) {
     const double angle = pose.yaw_rad + laser_.angle_min_rad() + i * laser_.angle_increment_rad();
     const Vec2 direction(std::cos(angle), std::sin(angle));
-    const double range = robot.ranges_m[i];
+    // Short of the return by 5 noise deviations: a noisy return lies up to a few cm behind the
+    // surface, and a step there would mark the cell on its far side (the other room, outside).
+    const double range = robot.ranges_m[i] - 5 * laser.range_noise_stddev_m;
     for (double t = 0; t < range; t += cell / 2) {
       const Vec2 p = pose.position() + t * direction - coverage_origin_;
       const int x = static_cast<int>(std::floor(p.x() / cell));

@@ -1,0 +1,128 @@
+#include "saviour/report/mission_score.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "saviour/simulator/world_file.h"
+
+namespace saviour::report {
+namespace {
+
+// A 4 x 4 m room with one victim at (3, 3).
+simulator::World Room() {
+  auto world = simulator::ParseWorld(
+      "name: room\nvictim_scoring_radius_m: 1.0\nrobots:\n  - {id: robot1, pose: [1, 1, 0]}\n"
+      "walls:\n  - {polyline: [[0, 0], [4, 0], [4, 4], [0, 4]], closed: true}\n"
+      "victims:\n  - {id: v1, position: [3, 3]}\n",
+      "room.yaml");
+  EXPECT_TRUE(world.ok()) << world.status().message();
+  return world.value();
+}
+
+constexpr int64_t kSecond = 1000000000;
+
+// Driving along x at 0.5 m/s, truth at 10 Hz for 10 s.
+RobotRecord StraightDrive() {
+  RobotRecord robot;
+  for (int i = 0; i <= 100; ++i) {
+    robot.truth.push_back({i * kSecond / 10, Vec2(0.05 * i, 1.0), 0.0});
+  }
+  return robot;
+}
+
+TEST(MissionScoreTest, AteIsTheRmsDistanceToTheInterpolatedTruth) {
+  MissionRecord record;
+  RobotRecord robot = StraightDrive();
+  // Between truth samples (interpolated: no error), then 0.3 m to the side.
+  robot.estimate.push_back({kSecond / 20, Vec2(0.025, 1.0), 0.0});
+  robot.estimate.push_back({2 * kSecond, Vec2(1.0, 1.0), 0.0});
+  robot.estimate.push_back({4 * kSecond, Vec2(2.0, 1.3), 0.0});
+  robot.estimate.push_back({6 * kSecond, Vec2(3.0, 1.3), 0.0});
+  record.robots["robot1"] = robot;
+  const MissionScore score = ScoreMission(record, Room());
+  ASSERT_EQ(score.robots.size(), 1u);
+  const RobotScore& r = score.robots[0];
+  EXPECT_EQ(r.matched_poses, 4u);
+  EXPECT_NEAR(r.ate_rmse_m, std::sqrt(2 * 0.09 / 4), 1e-9);
+  EXPECT_NEAR(r.max_error_m, 0.3, 1e-9);
+  EXPECT_NEAR(r.final_error_m, 0.3, 1e-9);
+  EXPECT_NEAR(r.distance_m, 5.0, 1e-9);
+}
+
+TEST(MissionScoreTest, PosesOutsideTheTruthOrAcrossAGapOrNotFiniteAreNotJudged) {
+  MissionRecord record;
+  RobotRecord robot = StraightDrive();
+  robot.truth.erase(robot.truth.begin() + 40, robot.truth.begin() + 60);  // 4 s to 6 s missing
+  robot.estimate.push_back({-kSecond, Vec2(9, 9), 0.0});       // before the truth
+  robot.estimate.push_back({5 * kSecond, Vec2(9, 9), 0.0});    // in the gap
+  robot.estimate.push_back({20 * kSecond, Vec2(9, 9), 0.0});   // after it
+  robot.estimate.push_back({kSecond, Vec2(NAN, 1.0), 0.0});    // a broken estimate
+  robot.estimate.push_back({kSecond, Vec2(0.5, 1.0), 0.0});    // the only one judged
+  record.robots["robot1"] = robot;
+  const MissionScore score = ScoreMission(record, Room());
+  EXPECT_EQ(score.robots[0].matched_poses, 1u);
+  EXPECT_NEAR(score.robots[0].ate_rmse_m, 0.0, 1e-12);
+}
+
+TEST(MissionScoreTest, TheFirstReportNearAVictimFindsItLaterOnesAreDuplicates) {
+  MissionRecord record;
+  record.robots["robot1"] = StraightDrive();
+  record.true_victims = {{"v1", Vec2(3, 3)}};
+  ReportedVictim late{"robot1/2", "robot1", 5 * kSecond, Vec2(3.2, 3.1)};
+  ReportedVictim first{"robot2/1", "robot2", 2 * kSecond, Vec2(2.5, 3.0)};
+  ReportedVictim wrong{"robot1/1", "robot1", 1 * kSecond, Vec2(0.5, 0.5)};
+  record.victims = {late, first, wrong};
+  const MissionScore score = ScoreMission(record, Room());
+  EXPECT_EQ(score.victims_total, 1);
+  EXPECT_EQ(score.victims_found, 1);
+  EXPECT_EQ(score.true_positives, 1);
+  EXPECT_EQ(score.false_positives, 1);
+  ASSERT_EQ(score.victims.size(), 3u);  // in time order
+  EXPECT_EQ(score.victims[0].victim_id, "robot1/1");
+  EXPECT_FALSE(score.victims[0].true_positive);
+  EXPECT_NEAR(score.victims[0].error_m, std::hypot(2.5, 2.5), 1e-9);
+  EXPECT_TRUE(score.victims[1].true_positive);
+  EXPECT_NEAR(score.victims[1].error_m, 0.5, 1e-9);
+  EXPECT_TRUE(score.victims[2].duplicate);
+  EXPECT_FALSE(score.victims[2].true_positive);
+}
+
+TEST(MissionScoreTest, WithoutRecordedTruthTheWorldsVictimsCount) {
+  MissionRecord record;
+  record.victims = {{"robot1/1", "robot1", kSecond, Vec2(3.1, 2.9)}};
+  const MissionScore score = ScoreMission(record, Room());
+  EXPECT_EQ(score.victims_total, 1);
+  EXPECT_EQ(score.victims_found, 1);
+  EXPECT_EQ(score.victims[0].nearest_true_id, "v1");
+}
+
+TEST(MissionScoreTest, ExploredFractionIsOfTheExplorableArea) {
+  MissionRecord record;
+  record.robots["robot1"] = StraightDrive();
+  record.explored = {{0, 4.0}, {10, 8.0}};
+  const MissionScore score = ScoreMission(record, Room());
+  EXPECT_NEAR(score.explorable_m2, 16.0, 0.01);
+  EXPECT_NEAR(score.explored_fraction, 0.5, 0.01);
+  ASSERT_EQ(score.explored_fraction_over_time.size(), 2u);
+  EXPECT_NEAR(score.explored_fraction_over_time[0].second, 0.25, 0.01);
+}
+
+TEST(MissionScoreTest, JsonHasNoInfinity) {
+  auto world = simulator::ParseWorld(
+      "name: empty\nrobots:\n  - {id: robot1, pose: [1, 1, 0]}\n"
+      "walls:\n  - {polyline: [[0, 0], [4, 0], [4, 4], [0, 4]], closed: true}\n",
+      "empty.yaml");
+  ASSERT_TRUE(world.ok()) << world.status().message();
+  MissionRecord record;
+  record.victims = {{"robot1/1", "robot1", kSecond, Vec2(3, 3)}};
+  const MissionScore score = ScoreMission(record, world.value());
+  EXPECT_EQ(score.false_positives, 1);
+  const nlohmann::json json = ToJson(score);
+  EXPECT_TRUE(json["victims"]["reports"][0]["error_m"].is_null());
+  EXPECT_NO_THROW(nlohmann::json::parse(json.dump()));
+}
+
+}  // namespace
+}  // namespace saviour::report
