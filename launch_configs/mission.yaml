@@ -31,10 +31,20 @@ arguments:
   station_position: {default: "0.8 30", description: "where the station stands (x y, map frame), for the map and the radio view"}
   secure: {default: false, description: "DDS Security: each component authenticates with its own certificate, traffic is encrypted (docs/SECURITY.md)"}
   keystore: {default: $(dir)/../keystore, description: "keystore folder for secure:=true (made on first use)"}
+  # On several machines (a launch file that includes this one names them under hosts:, as
+  # three_host_mission.yaml does): where the station's side and each robot run ("" = every host).
+  station_host: ""
+  host_robot1: ""
+  host_robot2: ""
+  host_robot3: ""
+  host_robot4: ""
 
 # With secure:=true every component authenticates as its enclave (robot1/slam -> /robot1/slam)
 # of the keystore, which is created with launch_configs/security_policy.yaml if missing.
 security: {enabled: $(arg secure), keystore: $(arg keystore), create: true}
+
+defaults:
+  host: $(arg station_host)
 
 components:
   - name: sim
@@ -82,6 +92,7 @@ components:
 
 robots: $(arg robots)
 robot_template:
+  host: $(arg host_$(robot))
   dds: $(arg robot_dds)
   components:
     - name: routing

@@ -6,6 +6,10 @@ arguments:
   robot_dds: fastdds
   world: {default: $(dir)/worlds/test_room.yaml, description: "a world with the test room's start poses"}
   air_loss: 0
+  record: "true"
+  station_host: ""
+  host_robot1: ""
+  host_robot2: ""
   duration: 60
   http_port: 8080
   secure: false
@@ -21,6 +25,10 @@ components:
       air_domain: $(arg air_domain)
       robot_dds: $(arg robot_dds)
       air_loss: $(arg air_loss)
+      record: $(arg record)
+      station_host: $(arg station_host)
+      host_robot1: $(arg host_robot1)
+      host_robot2: $(arg host_robot2)
       real_time_factor: 2
       duration: $(arg duration)
       http_port: $(arg http_port)

@@ -118,11 +118,13 @@ saviour_test(victim_process_test SRCS victims/victim_process_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 180)
 add_dependencies(victim_process_test saviour-sim saviour-victims saviour ground_truth_pose_fixture)
 
-# The mission through saviour launch (launch_configs/test_mission.yaml), judged by the simulator.
+# The mission scenario through saviour launch (launch_configs/test_mission.yaml and
+# three_host_mission.yaml), judged by its own report.
 saviour_test(mission_launch_test SRCS mission/mission_launch_test.cc
-  DEPS saviour_test_support TIMEOUT 300)
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 400)
 add_dependencies(mission_launch_test saviour-launch saviour-sim saviour-slam saviour-navigation
-                 saviour-victims saviour)
+                 saviour-victims saviour-routing saviour-station saviour-bag saviour-report
+                 saviour)
 
 # Routing: relaying across the emulated radio with real processes (domains 47-50, 71-74, 223-226).
 saviour_test(routing_process_test SRCS routing/routing_process_test.cc

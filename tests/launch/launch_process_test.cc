@@ -1,6 +1,6 @@
 // `saviour launch` with real components on real DDS: respawn after a kill, a required
 // component ending the launch, Ctrl-C leaving nothing behind (processes, shared memory), and
-// one launch file started on three network-namespace hosts. Domains 55-64.
+// one launch file started on three network-namespace hosts. Domains 55-61.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>

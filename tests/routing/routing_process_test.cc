@@ -4,7 +4,7 @@
 // robot2's producers and the station's consumer on real DDS. robot2 is out of the station's
 // range and reports through robot1; robot1 then drives away (no path: the traffic waits) and
 // back, and the station must end up with every segment and every victim report robot2 produced.
-// Domains 47-50 (sim base 47: station 47, robot1 48, robot2 49; air 50), 71-74 and 223-226.
+// Domains 47-50 (sim base 47: station 47, robot1 48, robot2 49; air 50).
 #include <gtest/gtest.h>
 
 #include <atomic>

@@ -461,16 +461,17 @@ bool Supervisor::Impl::AnyAlive() const {
 void Supervisor::Impl::WriteUsage() const {
   nlohmann::json components = nlohmann::json::array();
   for (const Process& process : processes_) {
-    components.push_back({{"name", process.spec.name},
-                          {"starts", process.starts},
-                          {"exit_code", process.starts > 0 ? ExitCode(process.last_status) : -1},
-                          {"run_s", process.run_s},
-                          {"cpu_s", process.cpu_s},
-                          {"cpu_percent", process.run_s > 0 ? 100 * process.cpu_s / process.run_s : 0},
-                          {"peak_rss_mb", static_cast<double>(process.peak_rss_kb) / 1024.0}});
+    components.push_back(
+        {{"name", process.spec.name},
+         {"starts", process.starts},
+         {"exit_code", process.starts > 0 ? ExitCode(process.last_status) : -1},
+         {"run_s", process.run_s},
+         {"cpu_s", process.cpu_s},
+         {"cpu_percent", process.run_s > 0 ? 100 * process.cpu_s / process.run_s : 0},
+         {"peak_rss_mb", static_cast<double>(process.peak_rss_kb) / 1024.0}});
   }
-  std::ofstream(FilePath("components.json")) << nlohmann::json{{"components", components}}.dump(2)
-                                             << "\n";
+  std::ofstream(FilePath("components.json"))
+      << nlohmann::json{{"components", components}}.dump(2) << "\n";
 }
 
 int Supervisor::Impl::Run() {
@@ -497,7 +498,8 @@ int Supervisor::Impl::Run() {
     shutdown_step_ = 0;
     exit_code_ = 0;
     std::string names;
-    for (const Process& process : processes_) names += (names.empty() ? "" : ", ") + process.spec.name;
+    for (const Process& process : processes_)
+      names += (names.empty() ? "" : ", ") + process.spec.name;
     Say("running the on_shutdown components: " + names);
     Loop();
     exit_code_ = first_exit_code != 0 ? first_exit_code : exit_code_;

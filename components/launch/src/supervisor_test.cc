@@ -144,9 +144,9 @@ TEST_F(SupervisorTest, OnShutdownComponentsRunAfterEveryOtherHasEnded) {
   ComponentSpec& boss = Add("boss", "sleep 0.3; touch " + (dir_ / "boss.done").string());
   boss.required = true;
   // It sees what the others left behind, and only after they are gone.
-  ComponentSpec& report = Add("report", "test -e " + (dir_ / "boss.done").string() +
-                                            " && test -e " + (dir_ / "components.json").string() +
-                                            " && echo report written");
+  ComponentSpec& report =
+      Add("report", "test -e " + (dir_ / "boss.done").string() + " && test -e " +
+                        (dir_ / "components.json").string() + " && echo report written");
   report.on_shutdown = true;
   Supervisor supervisor(description_, Options());
   EXPECT_EQ(supervisor.Run(), 0);

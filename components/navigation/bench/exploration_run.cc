@@ -152,7 +152,8 @@ Result<ExplorationResult> RunExploration(simulator::World world,
   sim_options.camera_enabled = false;  // the field's coverage uses the laser within the FOV
   sim_options.radio_enabled = false;
   ExplorationResult result;
-  result.free_area_m2 = simulator::ExplorableArea(world, sim_options.coverage_cell_m, sim_options.laser.range_max_m);
+  result.free_area_m2 =
+      simulator::ExplorableArea(world, sim_options.coverage_cell_m, sim_options.laser.range_max_m);
 
   ExplorationOptions run = options;
   simulator::Vec2 lo, hi;

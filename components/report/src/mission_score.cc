@@ -14,9 +14,9 @@ namespace {
 // truth's span or across a gap wider than `max_gap_ns`.
 bool TruthAt(const std::vector<TimedPose>& truth, int64_t stamp_ns, int64_t max_gap_ns,
              Vec2* position) {
-  const auto after = std::lower_bound(
-      truth.begin(), truth.end(), stamp_ns,
-      [](const TimedPose& pose, int64_t stamp) { return pose.stamp_ns < stamp; });
+  const auto after =
+      std::lower_bound(truth.begin(), truth.end(), stamp_ns,
+                       [](const TimedPose& pose, int64_t stamp) { return pose.stamp_ns < stamp; });
   if (after == truth.end()) return false;
   if (after->stamp_ns == stamp_ns) {
     *position = after->position;
@@ -80,10 +80,9 @@ MissionScore ScoreMission(const MissionRecord& record, const simulator::World& w
   std::vector<const ReportedVictim*> reports;
   for (const ReportedVictim& report : record.victims) reports.push_back(&report);
   // The earliest report of a true victim finds it; later ones are duplicates.
-  std::stable_sort(reports.begin(), reports.end(),
-                   [](const ReportedVictim* a, const ReportedVictim* b) {
-                     return a->stamp_ns < b->stamp_ns;
-                   });
+  std::stable_sort(
+      reports.begin(), reports.end(),
+      [](const ReportedVictim* a, const ReportedVictim* b) { return a->stamp_ns < b->stamp_ns; });
   std::set<std::string> found;
   for (const ReportedVictim* report : reports) {
     VictimScore victim;
@@ -171,9 +170,8 @@ nlohmann::json ToJson(const MissionScore& score) {
 nlohmann::json ToJson(const std::vector<TopicFlow>& flows) {
   nlohmann::json out = nlohmann::json::array();
   for (const TopicFlow& flow : flows) {
-    nlohmann::json entry = {{"topic", flow.topic},
-                            {"onboard", flow.onboard},
-                            {"at_station", flow.at_station}};
+    nlohmann::json entry = {
+        {"topic", flow.topic}, {"onboard", flow.onboard}, {"at_station", flow.at_station}};
     if (flow.distinct_onboard > 0) {
       entry["distinct_onboard"] = flow.distinct_onboard;
       entry["distinct_at_station"] = flow.distinct_at_station;

@@ -55,11 +55,11 @@ TEST(MissionScoreTest, PosesOutsideTheTruthOrAcrossAGapOrNotFiniteAreNotJudged) 
   MissionRecord record;
   RobotRecord robot = StraightDrive();
   robot.truth.erase(robot.truth.begin() + 40, robot.truth.begin() + 60);  // 4 s to 6 s missing
-  robot.estimate.push_back({-kSecond, Vec2(9, 9), 0.0});       // before the truth
-  robot.estimate.push_back({5 * kSecond, Vec2(9, 9), 0.0});    // in the gap
-  robot.estimate.push_back({20 * kSecond, Vec2(9, 9), 0.0});   // after it
-  robot.estimate.push_back({kSecond, Vec2(NAN, 1.0), 0.0});    // a broken estimate
-  robot.estimate.push_back({kSecond, Vec2(0.5, 1.0), 0.0});    // the only one judged
+  robot.estimate.push_back({-kSecond, Vec2(9, 9), 0.0});                  // before the truth
+  robot.estimate.push_back({5 * kSecond, Vec2(9, 9), 0.0});               // in the gap
+  robot.estimate.push_back({20 * kSecond, Vec2(9, 9), 0.0});              // after it
+  robot.estimate.push_back({kSecond, Vec2(NAN, 1.0), 0.0});               // a broken estimate
+  robot.estimate.push_back({kSecond, Vec2(0.5, 1.0), 0.0});               // the only one judged
   record.robots["robot1"] = robot;
   const MissionScore score = ScoreMission(record, Room());
   EXPECT_EQ(score.robots[0].matched_poses, 1u);

@@ -28,11 +28,20 @@ std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -68,10 +77,9 @@ class Panel {
 
   void Line(std::ostream& out, const Vec2& a, const Vec2& b, const std::string& colour,
             double width, const std::string& extra = "") const {
-    out << "<line x1=\"" << Number(X(a.x()), 1) << "\" y1=\"" << Number(Y(a.y()), 1)
-        << "\" x2=\"" << Number(X(b.x()), 1) << "\" y2=\"" << Number(Y(b.y()), 1)
-        << "\" stroke=\"" << colour << "\" stroke-width=\"" << Number(width, 1) << "\"" << extra
-        << "/>\n";
+    out << "<line x1=\"" << Number(X(a.x()), 1) << "\" y1=\"" << Number(Y(a.y()), 1) << "\" x2=\""
+        << Number(X(b.x()), 1) << "\" y2=\"" << Number(Y(b.y()), 1) << "\" stroke=\"" << colour
+        << "\" stroke-width=\"" << Number(width, 1) << "\"" << extra << "/>\n";
   }
   // Every `step`-th point, so long missions stay small files.
   void Path(std::ostream& out, const std::vector<TimedPose>& poses, const std::string& colour,
@@ -105,10 +113,14 @@ class Panel {
 
 const char* SurfaceColour(simulator::SurfaceKind kind) {
   switch (kind) {
-    case simulator::SurfaceKind::kWall: return "#222";
-    case simulator::SurfaceKind::kObstacle: return "#666";
-    case simulator::SurfaceKind::kDebris: return "#a0522d";
-    case simulator::SurfaceKind::kDoor: return "#c8a000";
+    case simulator::SurfaceKind::kWall:
+      return "#222";
+    case simulator::SurfaceKind::kObstacle:
+      return "#666";
+    case simulator::SurfaceKind::kDebris:
+      return "#a0522d";
+    case simulator::SurfaceKind::kDoor:
+      return "#c8a000";
   }
   return "#222";
 }
@@ -262,9 +274,8 @@ nlohmann::json ReportJson(const ReportInputs& inputs) {
   report["map"] = {{"segments", inputs.record->map.size()},
                    {"from_station", inputs.record->map_from_station}};
   report["radio"] = {{"flows", ToJson(inputs.record->flows)}, {"nodes", inputs.radio}};
-  report["components"] =
-      inputs.components.contains("components") ? inputs.components["components"]
-                                               : nlohmann::json::array();
+  report["components"] = inputs.components.contains("components") ? inputs.components["components"]
+                                                                  : nlohmann::json::array();
   nlohmann::json photos = nlohmann::json::object();
   for (const ReportedVictim& v : inputs.record->victims) {
     if (!v.jpeg.empty()) photos[v.victim_id] = "victims/" + FileStem(v.victim_id) + ".jpg";
@@ -278,10 +289,10 @@ std::string SummaryText(const ReportInputs& inputs) {
   std::ostringstream out;
   out << "victims: " << score.victims_found << " of " << score.victims_total << " found, "
       << score.false_positives << " false; explored " << Number(score.explored_m2, 1) << " of "
-      << Number(score.explorable_m2, 1) << " m² (" << Percent(score.explored_fraction)
-      << ") in " << Number(score.duration_s, 0) << " s; collisions " << score.collisions
-      << "; SLAM ATE";
-  for (const RobotScore& r : score.robots) out << " " << r.id << " " << Number(r.ate_rmse_m) << " m";
+      << Number(score.explorable_m2, 1) << " m² (" << Percent(score.explored_fraction) << ") in "
+      << Number(score.duration_s, 0) << " s; collisions " << score.collisions << "; SLAM ATE";
+  for (const RobotScore& r : score.robots)
+    out << " " << r.id << " " << Number(r.ate_rmse_m) << " m";
   for (const TopicFlow& flow : inputs.record->flows) {
     if (flow.topic.find("/map_segments") == std::string::npos || flow.onboard == 0) continue;
     out << "; " << flow.topic << " delivered " << Percent(Ratio(flow.at_station, flow.onboard));
@@ -332,8 +343,8 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
   for (const RobotScore& r : score.robots) {
     html << "<tr><td>" << Escape(r.id) << "</td><td>" << Number(r.ate_rmse_m) << "</td><td>"
          << Number(r.max_error_m) << "</td><td>" << Number(r.final_error_m) << "</td><td>"
-         << r.matched_poses << "</td><td>" << Number(r.distance_m, 1) << "</td><td>"
-         << r.collisions << "</td></tr>\n";
+         << r.matched_poses << "</td><td>" << Number(r.distance_m, 1) << "</td><td>" << r.collisions
+         << "</td></tr>\n";
   }
   html << "</table>\n<p>ATE: root-mean-square distance of each SLAM pose from the true pose at its"
        << " stamp, without alignment (every map starts at its robot's true start pose).</p>\n";
@@ -352,8 +363,11 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
          << Number(v.position.x()) << ", " << Number(v.position.y()) << ")</td><td>"
          << Escape(v.nearest_true_id) << "</td><td>"
          << (std::isfinite(v.error_m) ? Number(v.error_m) : "-") << "</td><td>"
-         << (v.true_positive ? "found" : v.duplicate ? "duplicate" : "false") << "</td><td>"
-         << Escape(report != record.victims.end() ? report->detector : "") << "</td><td>";
+         << (v.true_positive ? "found"
+             : v.duplicate   ? "duplicate"
+                             : "false")
+         << "</td><td>" << Escape(report != record.victims.end() ? report->detector : "")
+         << "</td><td>";
     if (report != record.victims.end() && !report->jpeg.empty()) {
       const std::string photo = "victims/" + FileStem(v.victim_id) + ".jpg";
       html << "<a href=\"" << photo << "\"><img class=\"photo\" src=\"" << photo << "\"></a>";

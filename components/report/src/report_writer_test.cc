@@ -57,8 +57,12 @@ class ReportWriterTest : public ::testing::Test {
     inputs_.score = &score_;
     inputs_.recording = "/runs/1/mission.mcap";
     inputs_.components = {{"components",
-                           {{{"name", "robot1/slam"}, {"exit_code", 0}, {"cpu_s", 3.5},
-                             {"run_s", 10.0}, {"cpu_percent", 35.0}, {"peak_rss_mb", 40.0}}}}};
+                           {{{"name", "robot1/slam"},
+                             {"exit_code", 0},
+                             {"cpu_s", 3.5},
+                             {"run_s", 10.0},
+                             {"cpu_percent", 35.0},
+                             {"peak_rss_mb", 40.0}}}}};
     inputs_.radio = {{{"id", "robot1"}, {"frames_sent", 120}, {"forwarded", 7}}};
     dir_ = fs::temp_directory_path() / ("report_writer_test_" + std::to_string(getpid()));
   }

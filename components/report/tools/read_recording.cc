@@ -31,9 +31,8 @@ TimedPose ToTimedPose(int64_t stamp_ns, const geometry_msgs::msg::Pose& pose) {
 }
 
 void SortByStamp(std::vector<TimedPose>* poses) {
-  std::stable_sort(poses->begin(), poses->end(), [](const TimedPose& a, const TimedPose& b) {
-    return a.stamp_ns < b.stamp_ns;
-  });
+  std::stable_sort(poses->begin(), poses->end(),
+                   [](const TimedPose& a, const TimedPose& b) { return a.stamp_ns < b.stamp_ns; });
 }
 
 // Everything gathered per (topic, domain) during the scan, resolved once the domains are known.
@@ -73,7 +72,8 @@ Result<MissionRecord> ReadRecording(const std::string& path, std::vector<std::st
     const std::string& topic = channel->second.topic;
     const auto& metadata = channel->second.metadata;
     const auto domain_entry = metadata.find("domain_id");
-    const int domain = domain_entry != metadata.end() ? std::atoi(domain_entry->second.c_str()) : -1;
+    const int domain =
+        domain_entry != metadata.end() ? std::atoi(domain_entry->second.c_str()) : -1;
     const auto type_entry = metadata.find("topic_type");
     const std::string type = type_entry != metadata.end() ? type_entry->second : "";
     const TopicInDomain key{topic, domain};
@@ -159,8 +159,9 @@ Result<MissionRecord> ReadRecording(const std::string& path, std::vector<std::st
     problems->push_back(std::to_string(count) + " samples on " + topic + " did not decode");
   }
   if (g.station_domain < 0 || record.robots.empty()) {
-    return Status::Error(path + ": no /sim/ground_truth in the recording (was the station's "
-                                "domain recorded?)");
+    return Status::Error(path +
+                         ": no /sim/ground_truth in the recording (was the station's "
+                         "domain recorded?)");
   }
 
   record.station_domain = g.station_domain;

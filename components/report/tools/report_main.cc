@@ -87,8 +87,9 @@ int Run(const std::string& run_dir, const std::string& world_path, std::string r
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"The mission report of a run: maps, trajectories, victims, exploration, SLAM "
-               "error, radio and component figures"};
+  CLI::App app{
+      "The mission report of a run: maps, trajectories, victims, exploration, SLAM "
+      "error, radio and component figures"};
   std::string run_dir, world, recording, output;
   app.add_option("run_dir", run_dir, "the run's folder (saviour launch --run-dir)")->required();
   app.add_option("--world", world, "the world file the mission ran in")->required();

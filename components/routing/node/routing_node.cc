@@ -248,27 +248,26 @@ std::string RoutingNode::Summary() const {
 
 std::string RoutingNode::StatsJson() const {
   const RouterCounters& c = router_->counters();
-  const nlohmann::json stats = {
-      {"id", options_.router.self_id},
-      {"frames_sent", c.frames_sent},
-      {"data_bytes_sent", c.data_bytes_sent},
-      {"control_bytes_sent", c.control_bytes_sent},
-      {"retransmissions", c.retransmissions},
-      {"frames_heard", c.frames_heard},
-      {"dropped_by_link", c.dropped_by_link},
-      {"duplicates", c.duplicates},
-      {"forwarded", c.forwarded},
-      {"ttl_expired", c.ttl_expired},
-      {"relay_dropped", c.relay_dropped},
-      {"delivered", c.delivered},
-      {"stale_dropped", c.stale_dropped},
-      {"reliable_dropped", c.reliable_dropped},
-      {"route_changes", c.route_changes},
-      {"journal_errors", c.journal_errors},
-      {"published", published_},
-      {"refused", refused_},
-      {"bad_frames", bad_frames_},
-      {"unacknowledged", router_->unacknowledged()}};
+  const nlohmann::json stats = {{"id", options_.router.self_id},
+                                {"frames_sent", c.frames_sent},
+                                {"data_bytes_sent", c.data_bytes_sent},
+                                {"control_bytes_sent", c.control_bytes_sent},
+                                {"retransmissions", c.retransmissions},
+                                {"frames_heard", c.frames_heard},
+                                {"dropped_by_link", c.dropped_by_link},
+                                {"duplicates", c.duplicates},
+                                {"forwarded", c.forwarded},
+                                {"ttl_expired", c.ttl_expired},
+                                {"relay_dropped", c.relay_dropped},
+                                {"delivered", c.delivered},
+                                {"stale_dropped", c.stale_dropped},
+                                {"reliable_dropped", c.reliable_dropped},
+                                {"route_changes", c.route_changes},
+                                {"journal_errors", c.journal_errors},
+                                {"published", published_},
+                                {"refused", refused_},
+                                {"bad_frames", bad_frames_},
+                                {"unacknowledged", router_->unacknowledged()}};
   return stats.dump(2) + "\n";
 }
 

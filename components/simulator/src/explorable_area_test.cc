@@ -10,7 +10,8 @@ namespace saviour::simulator {
 namespace {
 
 World TestRoom() {
-  auto world = LoadWorldFile(std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/worlds/test_room.yaml");
+  auto world =
+      LoadWorldFile(std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/worlds/test_room.yaml");
   EXPECT_TRUE(world.ok()) << world.status().message();
   return world.value();
 }

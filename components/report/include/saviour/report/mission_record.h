@@ -61,7 +61,7 @@ struct TopicFlow {
   std::string topic;
   uint64_t onboard = 0;
   uint64_t at_station = 0;
-  uint64_t distinct_onboard = 0;    // distinct keys (victim ids) where that is what counts
+  uint64_t distinct_onboard = 0;  // distinct keys (victim ids) where that is what counts
   uint64_t distinct_at_station = 0;
 };
 

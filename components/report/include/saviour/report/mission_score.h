@@ -47,7 +47,7 @@ struct MissionScore {
   double explored_m2 = 0;    // at the end
   double explored_fraction = 0;
   std::vector<std::pair<double, double>> explored_fraction_over_time;  // (s, fraction)
-  uint32_t collisions = 0;  // all robots
+  uint32_t collisions = 0;                                             // all robots
   double duration_s = 0;
 };
 
