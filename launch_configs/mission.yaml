@@ -7,7 +7,7 @@
 # Robot k's onboard domain is domain_base + k, the station's is domain_base, and only the
 # routing components join the air domain (docs/TOPICS.md, docs/ROUTING.md).
 arguments:
-  robots: {default: 3, description: "robots (1..4: each needs a start_robotK)"}
+  robots: {default: 3, description: "robots (each needs a start pose: start_robotK for 1..4, or start_poses)"}
   world: $(dir)/worlds/collapsed_building.yaml
   textures: {default: $(dir)/textures, description: "victim appearances (victim_*.png) the simulator's camera draws"}
   # Where the mission deploys each robot (x y yaw in the map frame): SLAM starts there.
@@ -15,6 +15,8 @@ arguments:
   start_robot2: "1.2 30.6 0"
   start_robot3: "2.4 29.4 0"
   start_robot4: "2.4 30.6 0"
+  start_poses: {default: "$(arg start_robot1) $(arg start_robot2) $(arg start_robot3) $(arg start_robot4)",
+                description: "every robot's start, x y yaw per robot in order (for more than 4 robots)"}
   domain_base: 10
   air_domain: {default: "$(eval $(arg domain_base) + 9)", description: "DDS domain of the radio"}
   air_loss: {default: 0, description: "extra loss per radio hop, 0..0.99 (on top of the propagation model)"}
@@ -32,12 +34,9 @@ arguments:
   secure: {default: false, description: "DDS Security: each component authenticates with its own certificate, traffic is encrypted (docs/SECURITY.md)"}
   keystore: {default: $(dir)/../keystore, description: "keystore folder for secure:=true (made on first use)"}
   # On several machines (a launch file that includes this one names them under hosts:, as
-  # three_host_mission.yaml does): where the station's side and each robot run ("" = every host).
+  # three_host_mission.yaml does): the host of the simulator, station, recorder and report
+  # ("" = every host). Robot K's components run on the host named robotK if there is one.
   station_host: ""
-  host_robot1: ""
-  host_robot2: ""
-  host_robot3: ""
-  host_robot4: ""
 
 # With secure:=true every component authenticates as its enclave (robot1/slam -> /robot1/slam)
 # of the keystore, which is created with launch_configs/security_policy.yaml if missing.
@@ -92,7 +91,6 @@ components:
 
 robots: $(arg robots)
 robot_template:
-  host: $(arg host_$(robot))
   dds: $(arg robot_dds)
   components:
     - name: routing
@@ -106,8 +104,9 @@ robot_template:
     - name: slam
       executable: saviour-slam
       args: [node, --robot, $(robot), --use-sim-time, --initial-pose,
-             "$(word 1 $(arg start_$(robot)))", "$(word 2 $(arg start_$(robot)))",
-             "$(word 3 $(arg start_$(robot)))"]
+             "$(word $(eval 3 * $(index) - 2) $(arg start_poses))",
+             "$(word $(eval 3 * $(index) - 1) $(arg start_poses))",
+             "$(word $(eval 3 * $(index)) $(arg start_poses))"]
       domain: $(eval $(arg domain_base) + $(index))
       wait_for: [{topic: /clock}]
       respawn: true

@@ -8,8 +8,6 @@ arguments:
   air_loss: 0
   record: "true"
   station_host: ""
-  host_robot1: ""
-  host_robot2: ""
   duration: 60
   http_port: 8080
   secure: false
@@ -27,8 +25,6 @@ components:
       air_loss: $(arg air_loss)
       record: $(arg record)
       station_host: $(arg station_host)
-      host_robot1: $(arg host_robot1)
-      host_robot2: $(arg host_robot2)
       real_time_factor: 2
       duration: $(arg duration)
       http_port: $(arg http_port)

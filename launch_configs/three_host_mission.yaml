@@ -40,5 +40,3 @@ components:
       world: $(arg world)
       http_port: $(arg http_port)
       station_host: station
-      host_robot1: robot1
-      host_robot2: robot2

@@ -342,6 +342,9 @@ class Loader {
       child.index = index;
       child.robot = "robot" + std::to_string(index);
       child.namespace_ = JoinNamespace(scope.namespace_, *child.robot);
+      // A robot runs on the host named after it when the launch names one, else on every
+      // host; the template's own `host:` overrides either, the file's `defaults` do not.
+      child.host = HostKnown(*child.robot) ? *child.robot : "";
       Status status = ApplyScopeSettings(
           robot, &child, {"namespace", "host", "dds", "qos_file", "env", "output", "components"});
       if (!status.ok()) return status;

@@ -150,6 +150,27 @@ robot_template:
               ElementsAre("--team", "robot1,robot2,robot3"));
 }
 
+TEST_F(LaunchFileTest, RobotsGoToTheHostNamedAfterThemOrEverywhere) {
+  // robot1 and robot2 have hosts of their own, robot3 has none; the file's default host is the
+  // station's side only.
+  auto description = Load("hosts.yaml", R"yaml(
+hosts: {station: {}, robot1: {}, robot2: {}}
+defaults: {host: station}
+components:
+  - {name: sim, executable: /bin/true}
+robots: 3
+robot_template:
+  components:
+    - {name: slam, executable: /bin/true}
+)yaml",
+                          {});
+  ASSERT_TRUE(description.ok()) << description.status().message();
+  EXPECT_EQ(Find(description.value(), "sim")->host, "station");
+  EXPECT_EQ(Find(description.value(), "robot1/slam")->host, "robot1");
+  EXPECT_EQ(Find(description.value(), "robot2/slam")->host, "robot2");
+  EXPECT_EQ(Find(description.value(), "robot3/slam")->host, "");
+}
+
 TEST_F(LaunchFileTest, EnabledLeavesComponentsOutAndRunDirNamesTheRunsFolder) {
   const std::string text = R"yaml(
 arguments: {record: "true"}

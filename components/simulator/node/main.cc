@@ -33,6 +33,30 @@ void PrintSummary(const World& world) {
       world.station_position.x(), world.station_position.y(), world.radio.path_loss_exponent);
 }
 
+// Where mission.yaml must deploy `robots` robots in `world` (their SLAM starts there), and
+// where its station stands: `saviour launch mission.yaml $(saviour sim check W ...)`.
+int PrintMissionArguments(const World& world, int robots) {
+  std::string poses;
+  for (int k = 1; k <= robots; ++k) {
+    const std::string id = "robot" + std::to_string(k);
+    const auto start = std::find_if(world.robot_starts.begin(), world.robot_starts.end(),
+                                    [&](const auto& s) { return s.id == id; });
+    if (start == world.robot_starts.end()) {
+      std::fprintf(stderr, "error: world '%s' has no start pose for %s\n", world.name.c_str(),
+                   id.c_str());
+      return 1;
+    }
+    char pose[96];
+    std::snprintf(pose, sizeof(pose), "%s%.3f %.3f %.4f", k > 1 ? " " : "", start->pose.x_m,
+                  start->pose.y_m, start->pose.yaw_rad);
+    poses += pose;
+  }
+  std::printf("start_poses:=%s", poses.c_str());
+  std::printf("\nstation_position:=%.3f %.3f\n", world.station_position.x(),
+              world.station_position.y());
+  return 0;
+}
+
 // The victim textures: from `directory`, or by default the world's ../textures.
 saviour::Result<std::vector<saviour::simulator::RgbaTexture>> Textures(
     const std::string& world_path, std::string directory) {
@@ -83,8 +107,14 @@ int main(int argc, char** argv) {
       "odometry.*, battery.* ... (components/simulator/README.md). Flags win over -p.");
 
   std::string check_path;
+  int mission_robots = 0;
   CLI::App* check = app.add_subcommand("check", "Load a world file, report errors or a summary");
   check->add_option("world", check_path, "World file")->required();
+  check
+      ->add_option("--mission-arguments", mission_robots,
+                   "Instead of the summary, print mission.yaml's start_poses:= and "
+                   "station_position:= for this many robots, one launch argument per line")
+      ->check(CLI::Range(1, 64));
 
   std::string render_world, render_robot, render_out, render_textures;
   std::vector<double> render_pose;
@@ -143,6 +173,7 @@ int main(int argc, char** argv) {
       std::cerr << "error: " << world.status().message() << "\n";
       return 1;
     }
+    if (mission_robots > 0) return PrintMissionArguments(world.value(), mission_robots);
     PrintSummary(world.value());
     return 0;
   }
