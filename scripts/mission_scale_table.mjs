@@ -1,6 +1,6 @@
 // The mission scale benchmark's table and plots (scripts/bench_mission_scale): reads every
 // OUT_DIR/robotsN run folder (sim.log, components.json, report/report.json) and prints a
-// Markdown table; writes OUT_DIR/scale_cpu.svg and OUT_DIR/scale_work.svg.
+// Markdown table; writes OUT_DIR/scale_cpu.svg, scale_work.svg and scale_rtf.svg.
 //   node scripts/mission_scale_table.mjs OUT_DIR
 import fs from 'node:fs';
 import path from 'node:path';
@@ -75,14 +75,18 @@ function plot(file, title, yLabel, series) {
   const width = 560, height = 320, left = 56, right = 150, top = 34, bottom = 44;
   const w = width - left - right, h = height - top - bottom;
   const xs = rows.map((r) => r.robots);
-  const yMax = Math.max(1e-9, ...series.flatMap((s) => rows.map(s.value))) * 1.1;
+  // Four gridlines at a round step (1, 2, 2.5 or 5 times a power of ten).
+  const top_value = Math.max(1e-9, ...series.flatMap((s) => rows.map(s.value)));
+  const magnitude = 10 ** Math.floor(Math.log10(top_value / 4));
+  const step = [1, 2, 2.5, 5, 10].map((m) => m * magnitude).find((m) => 4 * m >= top_value);
+  const yMax = 4 * step;
   const X = (robots) => left + w * (xs.length > 1 ? xs.indexOf(robots) / (xs.length - 1) : 0.5);
   const Y = (v) => top + h * (1 - v / yMax);
   const colours = ['#1f77b4', '#2ca02c', '#9467bd', '#ff7f0e', '#d62728', '#17becf'];
   let svg = `<svg xmlns="http://www.w3.org/2000/svg" width="${width}" height="${height}" font-family="sans-serif" font-size="11">\n<rect width="100%" height="100%" fill="white"/>\n<text x="${left}" y="20" font-size="14">${title}</text>\n`;
   for (let i = 0; i <= 4; ++i) {
     const v = yMax * i / 4;
-    svg += `<line x1="${left}" y1="${Y(v)}" x2="${left + w}" y2="${Y(v)}" stroke="#ddd"/><text x="${left - 6}" y="${Y(v) + 4}" text-anchor="end">${f(v, v < 10 ? 1 : 0)}</text>\n`;
+    svg += `<line x1="${left}" y1="${Y(v)}" x2="${left + w}" y2="${Y(v)}" stroke="#ddd"/><text x="${left - 6}" y="${Y(v) + 4}" text-anchor="end">${+v.toPrecision(3)}</text>\n`;
   }
   for (const robots of xs) {
     svg += `<text x="${X(robots)}" y="${top + h + 16}" text-anchor="middle">${robots}</text>\n`;
@@ -101,9 +105,11 @@ plot('scale_cpu.svg', 'CPU per robot and per shared component', '% of one core',
   {name: 'simulator', value: (r) => r.sim},
   {name: 'recorder', value: (r) => r.recorder},
 ]);
-plot('scale_work.svg', 'Work done per simulated minute', 'per simulated minute', [
-  {name: 'explored m² / 10', value: (r) => r.exploredPerMinute / 10},
-  {name: 'victims found', value: (r) => r.victimsPerMinute},
+plot('scale_work.svg', 'Work per simulated minute', 'per simulated minute', [
+  {name: 'explored m²', value: (r) => r.exploredPerMinute},
+  {name: 'victims found x 100', value: (r) => 100 * r.victimsPerMinute},
+]);
+plot('scale_rtf.svg', 'Real-time factor achieved (target 1)', 'simulated s / wall s', [
   {name: 'real-time factor', value: (r) => r.rtf},
 ]);
-console.log(`\nplots: ${path.join(out, 'scale_cpu.svg')}, ${path.join(out, 'scale_work.svg')}`);
+console.log(`\nplots: ${['scale_cpu.svg', 'scale_work.svg', 'scale_rtf.svg'].map((f) => path.join(out, f)).join(', ')}`);
