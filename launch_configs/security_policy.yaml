@@ -80,6 +80,10 @@ enclaves:
   /launch:
     publish: []
     subscribe: ["*"]
+  # The mission report reads the recording from disk and joins no domain: nothing at all.
+  /report:
+    publish: []
+    subscribe: []
 
   # A guest (a visitor's laptop, a press screen): where the robots are and how they are, but no
   # victim reports, no camera, and no way to command anything.
