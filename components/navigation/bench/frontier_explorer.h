@@ -14,53 +14,11 @@
 #include <optional>
 #include <vector>
 
+#include "saviour/navigation/occupancy_grid.h"
 #include "saviour/navigation/safety.h"
 #include "saviour/navigation/types.h"
 
 namespace saviour::navigation {
-
-struct OccupancyGridOptions {
-  double cell_m = 0.1;
-  Vec2 origin = Vec2::Zero();  // lower-left corner of the grid
-  int width = 0, height = 0;   // cells; scan parts outside are ignored
-  double inflation_m = 0.35;   // cells this close to an occupied one cannot be planned through
-  double near_m = 0.7;  // cells this close cost near_cost more per step (keeps to the middle)
-};
-
-// Occupancy counts per cell: a return adds hit_weight, a beam crossing subtracts 1, clamped to
-// [-limit, limit]; unknown until a beam has crossed or ended in the cell.
-class OccupancyGrid {
- public:
-  explicit OccupancyGrid(OccupancyGridOptions options);
-
-  // One scan in the robot frame (x forward) from `pose` (map frame); non-finite or
-  // non-positive ranges are skipped, ranges >= range_max mean no return (free up to it).
-  void AddScan(const Pose2& pose, double angle_min, double angle_increment,
-               const std::vector<float>& ranges, double range_max);
-
-  bool Inside(int x, int y) const { return x >= 0 && y >= 0 && x < opt_.width && y < opt_.height; }
-  int Index(int x, int y) const { return y * opt_.width + x; }
-  bool CellOf(const Vec2& point, int* x, int* y) const;
-  Vec2 Centre(int index) const;
-  bool Known(int index) const { return known_[index] != 0; }
-  bool Occupied(int index) const { return known_[index] && value_[index] > 0; }
-  bool Free(int index) const { return known_[index] && value_[index] <= 0; }
-  bool Blocked(int index) const { return blocked_[index] > 0; }  // within inflation of occupied
-  bool Near(int index) const { return near_[index] > 0; }
-  const OccupancyGridOptions& options() const { return opt_; }
-  int width() const { return opt_.width; }
-  int height() const { return opt_.height; }
-
- private:
-  void Observe(int index, int delta);
-  void Inflate(int index, int sign);
-
-  OccupancyGridOptions opt_;
-  std::vector<int8_t> value_;
-  std::vector<uint8_t> known_;
-  std::vector<uint16_t> blocked_, near_;
-  std::vector<int> inflation_offsets_, near_offsets_;  // (dx, dy) pairs within the radii
-};
 
 struct FrontierExplorerOptions {
   OccupancyGridOptions grid;
@@ -118,10 +76,8 @@ class FrontierExplorer {
   double best_goal_distance_ = 1e9;
   double last_progress_s_ = 0;
   bool done_ = false;
-  std::vector<float> cost_;  // Dijkstra's, kept between plans
-  std::vector<int> parent_;
-  std::vector<int> touched_;  // cells the last plan wrote
-  double goal_cost_ = 0;      // path length to goal_ at the last replan
+  PlannerScratch scratch_;  // Dijkstra's, kept between plans
+  double goal_cost_ = 0;    // path length to goal_ at the last replan
   int replans_ = 0;
 };
 

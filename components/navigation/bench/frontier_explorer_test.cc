@@ -29,42 +29,6 @@ std::vector<float> CorridorScan(double range_max) {
   return ranges;
 }
 
-int CellAt(const OccupancyGrid& grid, double x, double y) {
-  int cx, cy;
-  EXPECT_TRUE(grid.CellOf(Vec2(x, y), &cx, &cy));
-  return grid.Index(cx, cy);
-}
-
-TEST(OccupancyGridTest, BeamsClearTheirPathAndMarkTheirReturn) {
-  OccupancyGrid grid(SmallGrid());
-  // One beam straight ahead hitting a wall at 2 m.
-  grid.AddScan(Pose2{}, 0.0, 0.01, {2.0f}, 20.0);
-  EXPECT_TRUE(grid.Free(CellAt(grid, 1.0, 0.05)));
-  EXPECT_TRUE(grid.Occupied(CellAt(grid, 2.0, 0.05)));
-  EXPECT_FALSE(grid.Known(CellAt(grid, 2.5, 0.05)));
-  EXPECT_FALSE(grid.Known(CellAt(grid, 1.0, 1.0)));
-  // Inflation: within 0.35 m of the return blocked, beyond not.
-  EXPECT_TRUE(grid.Blocked(CellAt(grid, 1.75, 0.05)));
-  EXPECT_FALSE(grid.Blocked(CellAt(grid, 1.5, 0.05)));
-  // Seen free often enough, the return is forgotten (a robot that drove away).
-  for (int i = 0; i < 10; ++i) grid.AddScan(Pose2{}, 0.0, 0.01, {3.0f}, 20.0);
-  EXPECT_TRUE(grid.Free(CellAt(grid, 2.0, 0.05)));
-  EXPECT_FALSE(grid.Blocked(CellAt(grid, 1.75, 0.05)));
-}
-
-TEST(OccupancyGridTest, BadInputIsIgnored) {
-  OccupancyGrid grid(SmallGrid());
-  const float nan = std::numeric_limits<float>::quiet_NaN();
-  grid.AddScan(Pose2{}, 0.0, 0.01, {nan, -1.0f, 0.0f}, 20.0);
-  Pose2 bad;
-  bad.position = Vec2(std::nan(""), 0);
-  grid.AddScan(bad, 0.0, 0.01, {2.0f}, 20.0);
-  Pose2 far;
-  far.position = Vec2(1e12, 1e12);
-  grid.AddScan(far, 0.0, 0.01, {2.0f}, 20.0);
-  for (int i = 0; i < grid.width() * grid.height(); ++i) ASSERT_FALSE(grid.Known(i));
-}
-
 TEST(FrontierExplorerTest, DrivesTowardsTheOpenEndOfACorridor) {
   FrontierExplorerOptions options;
   options.grid = SmallGrid();

@@ -63,6 +63,13 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("blocked_step_rad", &o.blocked_step_rad);
   b.Bind("turn_hysteresis_rad", &o.turn_hysteresis_rad);
   b.Bind("scan_memory_s", &o.scan_memory_s);
+  b.Bind("exploration.enabled", &o.exploration.enabled);
+  b.Bind("exploration.grid.cell_m", &o.exploration.grid.cell_m);
+  b.Bind("exploration.grid.inflation_m", &o.exploration.grid.inflation_m);
+  b.Bind("exploration.extent_m", &o.exploration.extent_m);
+  b.Bind("exploration.lookahead_m", &o.exploration.lookahead_m);
+  b.Bind("exploration.progress_timeout_s", &o.exploration.progress_timeout_s);
+  b.Bind("exploration.path_repulsion_max", &o.exploration.path_repulsion_max);
   if (Status s = b.Apply(parameters, "navigation"); !s.ok()) return s;
   if (o.max_speed_mps <= 0 || o.repeller_period_s <= 0 || o.obstacle_sectors < 4 ||
       o.field.walls.influence_m <= 0 || o.coverage.cell_m <= 0 || !(o.blocked_step_rad > 0)) {

@@ -81,6 +81,11 @@ Vec2 CoverageGrid::Attraction(const Vec2& position) const {
   return towards.norm() > 1e-9 ? Vec2(towards.normalized()) : Vec2::Zero();
 }
 
+bool CoverageGrid::Uncleared(const Vec2& point) const {
+  const auto it = cells_.find(Key(point));
+  return it != cells_.end() && it->second == kTraversable;
+}
+
 size_t CoverageGrid::traversable_cells() const { return cells_.size(); }
 
 size_t CoverageGrid::cleared_cells() const {

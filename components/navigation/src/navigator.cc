@@ -32,6 +32,16 @@ void Navigator::SetScan(double angle_min, double angle_increment, const std::vec
     if (pose_) beams.push_back({pose_->yaw + angle, std::min(range, range_max), hit});
   }
   if (pose_) coverage_.AddScan(*pose_, beams);
+  if (pose_ && options_.exploration.enabled) {
+    if (!grid_) {
+      OccupancyGridOptions grid = options_.exploration.grid;
+      const double half = options_.exploration.extent_m / 2;
+      grid.origin = pose_->position - Vec2(half, half);
+      grid.width = grid.height = static_cast<int>(std::ceil(2 * half / grid.cell_m));
+      grid_.emplace(grid);
+    }
+    grid_->AddScan(*pose_, angle_min, angle_increment, ranges, range_max);
+  }
   if (options_.scan_memory_s > 0 && pose_) {
     const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
     std::vector<Vec2> world;
@@ -239,13 +249,60 @@ NavigationOutput Navigator::Update(double time_s) {
     case Mode::kGoal:
     case Mode::kPath:
     case Mode::kStuck:
-      return FollowField(output);
+      return FollowField(output, time_s);
     default:
       return output;  // idle, stopped: no motion
   }
 }
 
-NavigationOutput Navigator::FollowField(NavigationOutput output) {
+std::optional<Vec2> Navigator::PlannedExploration(double time_s) {
+  const ExplorationPlanOptions& plan = options_.exploration;
+  if (!plan.enabled || !grid_) return std::nullopt;
+  const Vec2 here = pose_->position;
+  const bool cleared = explore_target_ && !coverage_.Uncleared(*explore_target_);
+  if (time_s - explore_planned_s_ >= plan.replan_period_s || cleared || !explore_target_) {
+    explore_planned_s_ = time_s;
+    auto wanted = [&](int cell) {
+      const Vec2 centre = grid_->Centre(cell);
+      if (grid_->Blocked(cell) || !coverage_.Uncleared(centre) ||
+          (centre - here).norm() < options_.coverage.min_target_distance_m) {
+        return false;
+      }
+      for (const Vec2& given_up : explore_blacklist_) {
+        if ((given_up - centre).norm() < plan.blacklist_radius_m) return false;
+      }
+      return true;
+    };
+    double length = 0;
+    const int target = PlanToNearest(*grid_, here, wanted, plan.near_cost, &planner_scratch_,
+                                     &explore_path_, &length);
+    if (target < 0) {
+      explore_target_.reset();
+      explore_path_.clear();
+    } else {
+      const Vec2 centre = grid_->Centre(target);
+      // A new target, or the same one come 0.2 m closer along the path, is progress.
+      if (!explore_target_ || (*explore_target_ - centre).norm() > plan.blacklist_radius_m ||
+          length < explore_length_m_ - 0.2) {
+        explore_progress_s_ = time_s;
+        explore_length_m_ = length;
+      }
+      explore_target_ = centre;
+    }
+  }
+  if (explore_target_ && time_s - explore_progress_s_ > plan.progress_timeout_s) {
+    explore_blacklist_.push_back(*explore_target_);
+    explore_target_.reset();
+    explore_path_.clear();
+    explore_planned_s_ = -1e9;  // plan anew next update
+  }
+  if (!explore_target_ || explore_path_.empty()) return std::nullopt;
+  const Vec2 towards = LookaheadPoint(explore_path_, here, plan.lookahead_m) - here;
+  if (towards.norm() < 1e-6) return std::nullopt;
+  return Vec2(towards.normalized());
+}
+
+NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) {
   FieldInputs inputs;
   inputs.pose = *pose_;
   inputs.wall_segments = walls_;
@@ -255,8 +312,10 @@ NavigationOutput Navigator::FollowField(NavigationOutput output) {
   std::optional<Vec2> target = CurrentTarget();
   output.mode = mode_;
   if (mode_ == Mode::kIdle) return output;  // just arrived
+  std::optional<Vec2> planned;
   if (mode_ == Mode::kExplore) {
-    inputs.uncleared = coverage_.Attraction(pose_->position);
+    planned = PlannedExploration(time_s);
+    inputs.uncleared = planned ? *planned : coverage_.Attraction(pose_->position);
     for (const auto& [id, victim] : victims_) {
       if (Attracts(victim)) inputs.victims.push_back(victim.position);
     }
@@ -266,6 +325,12 @@ NavigationOutput Navigator::FollowField(NavigationOutput output) {
   }
   if (target) inputs.goal = target;
   output.forces = ComputeForces(inputs, options_.field);
+  const Vec2 repulsion = output.forces.walls + output.forces.repellers;
+  if (planned && repulsion.norm() > options_.exploration.path_repulsion_max) {
+    const double scale = options_.exploration.path_repulsion_max / repulsion.norm();
+    output.forces.walls *= scale;
+    output.forces.repellers *= scale;
+  }
 
   const Vec2 total = output.forces.Total();
   double linear = 0, angular = 0;

@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
+#include <vector>
 
 namespace saviour::navigation {
 namespace {
@@ -190,6 +192,57 @@ TEST(NavigatorTest, ExploresTowardsUnclearedSpaceAndAvoidsAWallAhead) {
   out = navigator.Update(0.1);
   EXPECT_LT(out.forces.walls.x(), 0);
   EXPECT_LT(out.linear_mps, 0.1);
+}
+
+// Ranges of a 181-beam, 180-degree scan from `pose` against `walls` (no return beyond 20 m).
+std::vector<float> CastScan(const Pose2& pose, const std::vector<Segment2>& walls) {
+  std::vector<float> ranges;
+  for (int i = 0; i < 181; ++i) {
+    const double angle = pose.yaw - M_PI / 2 + i * M_PI / 180;
+    const Vec2 d(std::cos(angle), std::sin(angle));
+    double best = 20;
+    for (const Segment2& w : walls) {
+      const Vec2 e = w.end - w.start;
+      const double denominator = d.x() * e.y() - d.y() * e.x();
+      if (std::abs(denominator) < 1e-12) continue;
+      const Vec2 q = w.start - pose.position;
+      const double t = (q.x() * e.y() - q.y() * e.x()) / denominator;
+      const double u = (q.x() * d.y() - q.y() * d.x()) / denominator;
+      if (t > 0 && u >= 0 && u <= 1) best = std::min(best, t);
+    }
+    ranges.push_back(static_cast<float>(best));
+  }
+  return ranges;
+}
+
+TEST(NavigatorTest, ExploringThroughADoorItFitsThePlannedPathOutweighsTheJambs) {
+  // The robot stands 0.5 m before a 1.2 m door (jambs at x = +-0.6, y = 1) into a room
+  // beyond; the way it came is walled in. Only through the door is there anything to clear.
+  const std::vector<Segment2> walls = {
+      {Vec2(-5, 1), Vec2(-0.6, 1)},    {Vec2(0.6, 1), Vec2(5, 1)},
+      {Vec2(-0.9, -1), Vec2(-0.9, 1)}, {Vec2(0.9, -1), Vec2(0.9, 1)},
+      {Vec2(-0.9, -1), Vec2(0.9, -1)}, {Vec2(-5, 8), Vec2(5, 8)},
+      {Vec2(-5, 1), Vec2(-5, 8)},      {Vec2(5, 1), Vec2(5, 8)}};
+  const Pose2 pose{Vec2(0, 0.5), M_PI / 2};
+  auto run = [&](double path_repulsion_max) {
+    NavigatorOptions options = Options(Mode::kExplore);
+    options.exploration.path_repulsion_max = path_repulsion_max;
+    Navigator navigator(options);
+    NavigationOutput out;
+    for (int step = 0; step < 5; ++step) {
+      navigator.SetPose(pose, 0.1 * step);
+      navigator.SetScan(-M_PI / 2, M_PI / 180, CastScan(pose, walls), 20.0);
+      out = navigator.Update(0.1 * step);
+    }
+    return out;
+  };
+  const NavigationOutput planned = run(0.4);
+  EXPECT_GT(planned.forces.uncleared.y(), 0.5);  // through the door
+  EXPECT_GT(planned.forces.Total().y(), 0);
+  EXPECT_GT(planned.linear_mps, 0.1);
+  // The paper's full repulsion: both jambs push the robot back out of the door.
+  const NavigationOutput paper = run(std::numeric_limits<double>::infinity());
+  EXPECT_LT(paper.forces.Total().y(), 0);
 }
 
 TEST(NavigatorTest, WithoutAPoseItCommandsNothing) {

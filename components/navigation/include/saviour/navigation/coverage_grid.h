@@ -47,6 +47,9 @@ class CoverageGrid {
   // least min_target_distance_m); zero if none is reachable.
   Vec2 Attraction(const Vec2& position) const;
 
+  // A laser crossed it and the camera has not seen it.
+  bool Uncleared(const Vec2& point) const;
+
   size_t traversable_cells() const;
   size_t cleared_cells() const;
   double cleared_fraction() const;  // of the traversable cells

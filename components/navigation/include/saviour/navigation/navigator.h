@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "saviour/navigation/coverage_grid.h"
+#include "saviour/navigation/occupancy_grid.h"
 #include "saviour/navigation/potential_field.h"
 #include "saviour/navigation/safety.h"
 
@@ -38,10 +39,33 @@ struct Order {
   Mode mode = Mode::kIdle;  // for kMode
 };
 
+// Force 4 planned on a fine grid: the nearest uncleared cell (CoverageGrid) and the path to it
+// are found by Dijkstra on an occupancy grid of the robot's own scans, inflated by its size, so
+// the path leads through doors the robot fits and around what it does not; the force points
+// at the path lookahead_m ahead. Without a path the coverage grid's own breadth-first one is
+// used. Targets without progress for progress_timeout_s are given up for good.
+struct ExplorationPlanOptions {
+  bool enabled = true;
+  OccupancyGridOptions grid;     // cell, inflation and near radius; origin and size are set here
+  double extent_m = 120.0;       // the grid's side, centred on the first pose
+  double replan_period_s = 1.0;  // and whenever the target is cleared
+  double lookahead_m = 0.8;
+  double near_cost = 3.0;  // extra cost per step next to obstacles: keeps to the middle
+  double progress_timeout_s = 15.0;
+  double blacklist_radius_m = 1.0;
+  // While following such a path, walls and repellers together push at most this hard (|F|;
+  // force 4 pulls with field.uncleared_gain): the path already keeps the robot clear of them
+  // and the safety layer stops short of anything in the way, while the paper's full
+  // repulsion (|F| 50 from each jamb of a 1.2 m door) holds the robot out of every door it
+  // fits through. 0.4 measured best (docs/PERFORMANCE.md); infinite: the paper's field.
+  double path_repulsion_max = 0.4;
+};
+
 struct NavigatorOptions {
   PotentialFieldOptions field;
   SafetyOptions safety;
   CoverageOptions coverage;
+  ExplorationPlanOptions exploration;
   Mode initial_mode = Mode::kExplore;
   double max_speed_mps = 0.6;
   double max_turn_rps = 1.5;
@@ -113,7 +137,9 @@ class Navigator {
   void SwitchTo(Mode mode);
   bool Autonomous() const;
   std::optional<Vec2> CurrentTarget();
-  NavigationOutput FollowField(NavigationOutput output);
+  NavigationOutput FollowField(NavigationOutput output, double time_s);
+  // Force 4's direction along the planned path (ExplorationPlanOptions); nullopt: no path.
+  std::optional<Vec2> PlannedExploration(double time_s);
   std::vector<Vec2> ObstaclePoints() const;  // live scan, map frame, one per sector
   // Probable or definite, and no teammate already stopped at it.
   bool Attracts(const Victim& victim) const;
@@ -132,6 +158,12 @@ class Navigator {
   std::vector<Neighbour> neighbours_;
   std::vector<Vec2> repellers_;
   CoverageGrid coverage_;
+  std::optional<OccupancyGrid> grid_;  // made at the first scan with a pose
+  PlannerScratch planner_scratch_;
+  std::vector<Vec2> explore_path_;
+  std::optional<Vec2> explore_target_;
+  double explore_planned_s_ = -1e9, explore_progress_s_ = 0, explore_length_m_ = 0;
+  std::vector<Vec2> explore_blacklist_;
   std::optional<Vec2> goal_;
   std::vector<Vec2> path_;
   size_t next_waypoint_ = 0;

@@ -1,0 +1,175 @@
+#include "saviour/navigation/occupancy_grid.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+
+namespace saviour::navigation {
+namespace {
+
+constexpr int kHitWeight = 3;
+constexpr int kLimit = 10;
+
+std::vector<int> DiscOffsets(double radius_m, double cell_m) {
+  std::vector<int> offsets;
+  const int r = static_cast<int>(std::ceil(radius_m / cell_m));
+  for (int dy = -r; dy <= r; ++dy) {
+    for (int dx = -r; dx <= r; ++dx) {
+      if (std::hypot(dx, dy) * cell_m <= radius_m) {
+        offsets.push_back(dx);
+        offsets.push_back(dy);
+      }
+    }
+  }
+  return offsets;
+}
+
+}  // namespace
+
+OccupancyGrid::OccupancyGrid(OccupancyGridOptions options)
+    : opt_(options),
+      value_(static_cast<size_t>(std::max(0, opt_.width * opt_.height)), 0),
+      known_(value_.size(), 0),
+      blocked_(value_.size(), 0),
+      near_(value_.size(), 0),
+      inflation_offsets_(DiscOffsets(opt_.inflation_m, opt_.cell_m)),
+      near_offsets_(DiscOffsets(opt_.near_m, opt_.cell_m)) {}
+
+bool OccupancyGrid::CellOf(const Vec2& point, int* x, int* y) const {
+  if (!point.allFinite()) return false;
+  const Vec2 p = (point - opt_.origin) / opt_.cell_m;
+  if (std::abs(p.x()) > 1e9 || std::abs(p.y()) > 1e9) return false;
+  *x = static_cast<int>(std::floor(p.x()));
+  *y = static_cast<int>(std::floor(p.y()));
+  return Inside(*x, *y);
+}
+
+Vec2 OccupancyGrid::Centre(int index) const {
+  return opt_.origin + opt_.cell_m * Vec2(index % opt_.width + 0.5, index / opt_.width + 0.5);
+}
+
+void OccupancyGrid::Inflate(int index, int sign) {
+  const int x = index % opt_.width, y = index / opt_.width;
+  auto apply = [&](const std::vector<int>& offsets, std::vector<uint16_t>& counts) {
+    for (size_t i = 0; i < offsets.size(); i += 2) {
+      const int nx = x + offsets[i], ny = y + offsets[i + 1];
+      if (Inside(nx, ny)) counts[Index(nx, ny)] += sign;
+    }
+  };
+  apply(inflation_offsets_, blocked_);
+  apply(near_offsets_, near_);
+}
+
+void OccupancyGrid::Observe(int index, int delta) {
+  const bool was_occupied = Occupied(index);
+  known_[index] = 1;
+  value_[index] = static_cast<int8_t>(std::clamp(value_[index] + delta, -kLimit, kLimit));
+  const bool occupied = Occupied(index);
+  if (occupied != was_occupied) Inflate(index, occupied ? 1 : -1);
+}
+
+void OccupancyGrid::AddScan(const Pose2& pose, double angle_min, double angle_increment,
+                            const std::vector<float>& ranges, double range_max) {
+  if (!pose.position.allFinite() || !std::isfinite(pose.yaw)) return;
+  for (size_t i = 0; i < ranges.size(); ++i) {
+    const double range = ranges[i];
+    if (!std::isfinite(range) || range <= 0) continue;
+    const bool hit = range < range_max * 0.999;
+    const double length = std::min(range, range_max);
+    const double angle = pose.yaw + angle_min + angle_increment * static_cast<double>(i);
+    const Vec2 direction(std::cos(angle), std::sin(angle));
+    int last = -1, x, y;
+    for (double d = 0; d < length - (hit ? opt_.cell_m * 0.5 : 0.0); d += opt_.cell_m) {
+      if (!CellOf(pose.position + d * direction, &x, &y)) break;
+      const int index = Index(x, y);
+      if (index != last) Observe(index, -1);
+      last = index;
+    }
+    if (hit && CellOf(pose.position + length * direction, &x, &y)) {
+      Observe(Index(x, y), kHitWeight);
+    }
+  }
+}
+
+int PlanToNearest(const OccupancyGrid& grid, const Vec2& start,
+                  const std::function<bool(int index)>& is_target, double near_cost,
+                  PlannerScratch* scratch, std::vector<Vec2>* path, double* path_length_m) {
+  path->clear();
+  int sx, sy;
+  if (!grid.CellOf(start, &sx, &sy)) return -1;
+  const size_t cells = static_cast<size_t>(grid.width()) * grid.height();
+  std::vector<float>& cost = scratch->cost;
+  std::vector<int>& parent = scratch->parent;
+  if (cost.size() != cells) {
+    cost.assign(cells, std::numeric_limits<float>::infinity());
+    parent.assign(cells, -1);
+    scratch->touched.clear();
+  }
+  for (int cell : scratch->touched) {  // only what the last search wrote
+    cost[cell] = std::numeric_limits<float>::infinity();
+    parent[cell] = -1;
+  }
+  scratch->touched.clear();
+  using Entry = std::pair<float, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  const int begin = grid.Index(sx, sy);
+  cost[begin] = 0;
+  scratch->touched.push_back(begin);
+  open.push({0.0f, begin});
+  int target = -1;
+  while (!open.empty()) {
+    const auto [c, cell] = open.top();
+    open.pop();
+    if (c > cost[cell]) continue;
+    if (cell != begin && is_target(cell)) {
+      target = cell;
+      break;
+    }
+    const int x = cell % grid.width(), y = cell / grid.width();
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (dx == 0 && dy == 0) continue;
+        const int nx = x + dx, ny = y + dy;
+        if (!grid.Inside(nx, ny)) continue;
+        const int neighbour = grid.Index(nx, ny);
+        if (!grid.Free(neighbour)) continue;  // unknown and occupied cells are not planned on
+        float step = (dx != 0 && dy != 0) ? 1.4142f : 1.0f;
+        if (grid.Near(neighbour)) step += static_cast<float>(near_cost);
+        if (grid.Blocked(neighbour)) step += 50.0f;
+        const float next = c + step;
+        if (next < cost[neighbour]) {
+          if (std::isinf(cost[neighbour])) scratch->touched.push_back(neighbour);
+          cost[neighbour] = next;
+          parent[neighbour] = cell;
+          open.push({next, neighbour});
+        }
+      }
+    }
+  }
+  if (target < 0) return -1;
+  for (int cell = target; cell != -1; cell = parent[cell]) path->push_back(grid.Centre(cell));
+  std::reverse(path->begin(), path->end());
+  *path_length_m = cost[target] * grid.options().cell_m;
+  return target;
+}
+
+Vec2 LookaheadPoint(const std::vector<Vec2>& path, const Vec2& position, double lookahead_m) {
+  if (path.empty()) return position;
+  size_t nearest = 0;
+  double nearest_distance = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < path.size(); ++i) {
+    const double d = (path[i] - position).norm();
+    if (d < nearest_distance) {
+      nearest_distance = d;
+      nearest = i;
+    }
+  }
+  for (size_t i = nearest; i < path.size(); ++i) {
+    if ((path[i] - position).norm() >= lookahead_m) return path[i];
+  }
+  return path.back();
+}
+
+}  // namespace saviour::navigation

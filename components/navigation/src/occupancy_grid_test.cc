@@ -1,0 +1,130 @@
+#include "saviour/navigation/occupancy_grid.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+namespace saviour::navigation {
+namespace {
+
+OccupancyGridOptions SmallGrid() {
+  OccupancyGridOptions options;
+  options.cell_m = 0.1;
+  options.origin = Vec2(-10, -10);
+  options.width = 200;
+  options.height = 200;
+  return options;
+}
+
+int CellAt(const OccupancyGrid& grid, double x, double y) {
+  int cx, cy;
+  EXPECT_TRUE(grid.CellOf(Vec2(x, y), &cx, &cy));
+  return grid.Index(cx, cy);
+}
+
+// 360 beams from `from` (robot facing +x) against a wall along y = 1 with a gap for |x| < gap/2.
+std::vector<float> WallWithGapScan(const Vec2& from, double gap) {
+  std::vector<float> ranges;
+  for (int i = 0; i < 360; ++i) {
+    const double angle = -M_PI + i * M_PI / 180;
+    const double dy = std::sin(angle), dx = std::cos(angle);
+    float range = 20.0f;
+    if (dy > 1e-6) {
+      const double t = (1.0 - from.y()) / dy;
+      const double x = from.x() + t * dx;
+      if (std::abs(x) >= gap / 2 && t < 20) range = static_cast<float>(t);
+    }
+    ranges.push_back(range);
+  }
+  return ranges;
+}
+
+TEST(OccupancyGridTest, BeamsClearTheirPathAndMarkTheirReturn) {
+  OccupancyGrid grid(SmallGrid());
+  // One beam straight ahead hitting a wall at 2 m.
+  grid.AddScan(Pose2{}, 0.0, 0.01, {2.0f}, 20.0);
+  EXPECT_TRUE(grid.Free(CellAt(grid, 1.0, 0.05)));
+  EXPECT_TRUE(grid.Occupied(CellAt(grid, 2.0, 0.05)));
+  EXPECT_FALSE(grid.Known(CellAt(grid, 2.5, 0.05)));
+  EXPECT_FALSE(grid.Known(CellAt(grid, 1.0, 1.0)));
+  // Inflation: within 0.35 m of the return blocked, beyond not.
+  EXPECT_TRUE(grid.Blocked(CellAt(grid, 1.75, 0.05)));
+  EXPECT_FALSE(grid.Blocked(CellAt(grid, 1.5, 0.05)));
+  // Seen free often enough, the return is forgotten (a robot that drove away).
+  for (int i = 0; i < 10; ++i) grid.AddScan(Pose2{}, 0.0, 0.01, {3.0f}, 20.0);
+  EXPECT_TRUE(grid.Free(CellAt(grid, 2.0, 0.05)));
+  EXPECT_FALSE(grid.Blocked(CellAt(grid, 1.75, 0.05)));
+}
+
+TEST(OccupancyGridTest, BadInputIsIgnored) {
+  OccupancyGrid grid(SmallGrid());
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  grid.AddScan(Pose2{}, 0.0, 0.01, {nan, -1.0f, 0.0f}, 20.0);
+  Pose2 bad;
+  bad.position = Vec2(std::nan(""), 0);
+  grid.AddScan(bad, 0.0, 0.01, {2.0f}, 20.0);
+  Pose2 far;
+  far.position = Vec2(1e12, 1e12);
+  grid.AddScan(far, 0.0, 0.01, {2.0f}, 20.0);
+  for (int i = 0; i < grid.width() * grid.height(); ++i) ASSERT_FALSE(grid.Known(i));
+}
+
+TEST(PlanToNearestTest, LeadsThroughAGapTheRobotFitsAndNotThroughOneItDoesNot) {
+  for (const double gap : {1.2, 0.5}) {
+    OccupancyGrid grid(SmallGrid());
+    // Seen from two places below the wall, so the far side is known through the gap.
+    for (const Vec2 from : {Vec2(0, 0), Vec2(-0.5, -0.5), Vec2(0.5, -0.5)}) {
+      for (int i = 0; i < 3; ++i) {
+        grid.AddScan(Pose2{from, 0}, -M_PI, M_PI / 180, WallWithGapScan(from, gap), 20.0);
+      }
+    }
+    PlannerScratch scratch;
+    std::vector<Vec2> path;
+    double length = 0;
+    // The first free cell 2 m beyond the wall.
+    const int target = PlanToNearest(
+        grid, Vec2(0, 0),
+        [&](int cell) { return grid.Centre(cell).y() > 3.0 && !grid.Blocked(cell); }, 3.0, &scratch,
+        &path, &length);
+    if (gap > 1.0) {
+      ASSERT_GE(target, 0);
+      ASSERT_GE(path.size(), 2u);
+      EXPECT_LT((path.front() - Vec2(0, 0)).norm(), 0.1);
+      EXPECT_GT(path.back().y(), 3.0);
+      for (const Vec2& p : path) {
+        if (std::abs(p.y() - 1.0) < 0.1) EXPECT_LT(std::abs(p.x()), 0.6) << "through the gap";
+      }
+      EXPECT_GE(length, 3.0);
+    } else {
+      // 0.5 m: every cell of the gap is within the 0.35 m inflation of an edge. The path may
+      // squeeze through inflated cells only at their heavy cost, so it is far longer.
+      EXPECT_TRUE(target < 0 || length > 30) << length;
+    }
+  }
+}
+
+TEST(PlanToNearestTest, NoTargetOrAStartOutsideTheGridGivesNone) {
+  OccupancyGrid grid(SmallGrid());
+  grid.AddScan(Pose2{}, 0.0, 0.01, {2.0f}, 20.0);
+  PlannerScratch scratch;
+  std::vector<Vec2> path{Vec2(1, 1)};
+  double length = 0;
+  EXPECT_EQ(PlanToNearest(
+                grid, Vec2(0, 0), [](int) { return false; }, 3.0, &scratch, &path, &length),
+            -1);
+  EXPECT_TRUE(path.empty());
+  EXPECT_EQ(PlanToNearest(
+                grid, Vec2(50, 50), [](int) { return true; }, 3.0, &scratch, &path, &length),
+            -1);
+}
+
+TEST(LookaheadPointTest, TheFirstPointFarEnoughAfterTheNearest) {
+  const std::vector<Vec2> path = {Vec2(0, 0), Vec2(1, 0), Vec2(2, 0), Vec2(3, 0)};
+  EXPECT_EQ(LookaheadPoint(path, Vec2(1.1, 0.1), 0.8), Vec2(2, 0));
+  EXPECT_EQ(LookaheadPoint(path, Vec2(2.9, 0), 0.8), Vec2(3, 0));  // the end
+  EXPECT_EQ(LookaheadPoint({}, Vec2(5, 5), 0.8), Vec2(5, 5));
+}
+
+}  // namespace
+}  // namespace saviour::navigation
