@@ -108,6 +108,11 @@ if(TARGET bag_process_test)
   add_dependencies(bag_process_test saviour-bag saviour wire_fixture)
 endif()
 
+# Replay determinism: a recorded mission's scans played into a fresh SLAM node (domain 225).
+saviour_test(slam_replay_test SRCS bag/slam_replay_test.cc
+  DEPS saviour_test_support saviour_bag saviour_dds TIMEOUT 300)
+add_dependencies(slam_replay_test saviour-bag saviour-slam saviour)
+
 # Victim detection in a simulated mission: simulator, detector node, the ground-truth pose
 # fixture (standing in for SLAM) and a scripted driver, as processes (domains 85-86).
 saviour_executable(ground_truth_pose_fixture SRCS victims/ground_truth_pose_fixture_main.cc

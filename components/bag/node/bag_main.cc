@@ -7,6 +7,7 @@
 #include <ctime>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <regex>
 
 #include "carmen_convert.h"
 #include "player.h"
@@ -266,6 +267,17 @@ int main(int argc, char** argv) {
   rcv->add_option("-o,--output", recover_out, "repaired file")->required();
   add_writer_options(rcv);
 
+  std::string filter_in, filter_out, filter_regex;
+  std::vector<std::string> filter_topics;
+  int filter_domain = -1;
+  auto* flt = app.add_subcommand("filter", "copy the chosen channels into a new file");
+  flt->add_option("file", filter_in, "FILE.mcap")->required();
+  flt->add_option("-o,--output", filter_out, "OUT.mcap")->required();
+  flt->add_option("--topics", filter_topics, "keep these topics (default: all)");
+  flt->add_option("--regex", filter_regex, "keep topics matching this regular expression");
+  flt->add_option("--domain", filter_domain, "keep only channels recorded in this domain");
+  add_writer_options(flt);
+
   CarmenConvertOptions carmen;
   auto* cnv = app.add_subcommand("convert", "convert a CARMEN log into MCAP");
   cnv->add_option("--carmen", carmen.input, "IN.clf")->required();
@@ -350,6 +362,38 @@ int main(int argc, char** argv) {
     }
     std::cerr << "recovered " << kept.value() << " messages into " << recover_out << " ("
               << problems << " problem(s) in the input)\n";
+    return 0;
+  }
+  if (*flt) {
+    std::regex pattern;
+    try {
+      pattern = std::regex(filter_regex.empty() ? ".*" : filter_regex);
+    } catch (const std::regex_error& e) {
+      std::cerr << "saviour bag filter: --regex '" << filter_regex << "': " << e.what() << "\n";
+      return 2;
+    }
+    auto keep = [&](const Channel& channel) {
+      if (!filter_topics.empty() && std::find(filter_topics.begin(), filter_topics.end(),
+                                              channel.topic) == filter_topics.end()) {
+        return false;
+      }
+      if (!std::regex_match(channel.topic, pattern)) return false;
+      if (filter_domain < 0) return true;
+      const auto domain = channel.metadata.find("domain_id");
+      return domain != channel.metadata.end() && domain->second == std::to_string(filter_domain);
+    };
+    int problems = 0;
+    auto kept = Filter(filter_in, filter_out, WriterFrom(compression, chunk_kib, level), keep,
+                       [&](const Problem& p) {
+                         ++problems;
+                         std::cerr << "problem at offset " << p.offset << ": " << p.message << "\n";
+                       });
+    if (!kept.ok()) {
+      std::cerr << "error: " << kept.status().message() << "\n";
+      return 1;
+    }
+    std::cerr << "kept " << kept.value() << " messages in " << filter_out << " (" << problems
+              << " problem(s) in the input)\n";
     return 0;
   }
   if (*cnv) {

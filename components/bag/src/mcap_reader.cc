@@ -550,18 +550,33 @@ ScanResult McapReader::Scan(
 
 Result<uint64_t> Recover(const std::string& input, const std::string& output,
                          const WriterOptions& options, const ProblemCallback& on_problem) {
+  return Filter(
+      input, output, options, [](const Channel&) { return true; }, on_problem);
+}
+
+Result<uint64_t> Filter(const std::string& input, const std::string& output,
+                        const WriterOptions& options,
+                        const std::function<bool(const Channel&)>& keep,
+                        const ProblemCallback& on_problem) {
   auto reader = McapReader::Open(input);
   if (!reader.ok()) return reader.status();
   auto writer = McapWriter::Open(output, options);
   if (!writer.ok()) return writer.status();
   McapWriter& w = *writer.value();
   std::map<uint16_t, uint16_t> schema_ids, channel_ids;
+  std::set<uint16_t> dropped_channels;
+  uint64_t kept = 0;
   Status failure;
-  const ScanResult scan = reader.value()->Scan(
+  reader.value()->Scan(
       [&](const MessageView& m, const ScanResult& so_far) {
+        if (dropped_channels.count(m.channel_id)) return true;
         auto it = channel_ids.find(m.channel_id);
         if (it == channel_ids.end()) {
           const Channel& ch = so_far.channels.at(m.channel_id);
+          if (!keep(ch)) {
+            dropped_channels.insert(m.channel_id);
+            return true;
+          }
           uint16_t schema = 0;
           if (ch.schema_id != 0) {
             auto s = schema_ids.find(ch.schema_id);
@@ -590,12 +605,13 @@ Result<uint64_t> Recover(const std::string& input, const std::string& output,
           failure = s;
           return false;
         }
+        ++kept;
         return true;
       },
       on_problem);
   if (!failure.ok()) return failure;
   if (Status s = w.Close(); !s.ok()) return s;
-  return scan.messages;
+  return kept;
 }
 
 }  // namespace saviour::bag

@@ -279,6 +279,27 @@ TEST(McapRecover, TruncatedFileBecomesACompleteFile) {
   std::remove(out.c_str());
 }
 
+TEST(McapFilter, KeepsOnlyTheChosenChannelsByteForByte) {
+  const std::string path = TempPath("to_filter.mcap");
+  WriteSample(path, Compression::kZstd, 40);  // even messages on /a, odd ones on /b
+  const std::string out = TempPath("filtered.mcap");
+  auto kept = Filter(
+      path, out, WriterOptions{}, [](const Channel& c) { return c.topic == "/b"; },
+      [](const Problem& p) { ADD_FAILURE() << p.message; });
+  ASSERT_TRUE(kept.ok()) << kept.status().message();
+  EXPECT_EQ(kept.value(), 20u);
+  const Summary s = McapReader::Open(out).value()->ReadSummary(nullptr);
+  ASSERT_TRUE(s.present);
+  ASSERT_EQ(s.channels.size(), 1u);
+  EXPECT_EQ(s.channels[0].topic, "/b");
+  EXPECT_EQ(s.schemas.size(), 1u);
+  std::vector<int> odd;
+  for (int i = 1; i < 40; i += 2) odd.push_back(i);
+  EXPECT_EQ(ScanFile(out).indexes, odd);
+  std::remove(path.c_str());
+  std::remove(out.c_str());
+}
+
 TEST(McapReader, RejectsFilesThatAreNotMcap) {
   const std::string path = TempPath("not.mcap");
   WriteFile(path, "hello, this is not an MCAP file");

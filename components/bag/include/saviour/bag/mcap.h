@@ -231,6 +231,12 @@ class McapReader {
 Result<uint64_t> Recover(const std::string& input, const std::string& output,
                          const WriterOptions& options, const ProblemCallback& on_problem);
 
+// As Recover, keeping only the channels `keep` accepts (and the schemas they use).
+Result<uint64_t> Filter(const std::string& input, const std::string& output,
+                        const WriterOptions& options,
+                        const std::function<bool(const Channel&)>& keep,
+                        const ProblemCallback& on_problem);
+
 }  // namespace saviour::bag
 
 #endif  // SAVIOUR_BAG_MCAP_H_
