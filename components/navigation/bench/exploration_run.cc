@@ -24,7 +24,8 @@ std::vector<Segment2> AliveSegments(const slam::SegmentMap& map) {
 // Every robot's estimator and explorer, driven from the simulator's callbacks.
 class Team : public simulator::SimulationListener {
  public:
-  Team(const simulator::Simulation& sim, const ExplorationOptions& options) : sim_(sim) {
+  Team(const simulator::Simulation& sim, const ExplorationOptions& options)
+      : sim_(sim), hear_teammates_(options.hear_teammates) {
     const int n = sim.robot_count();
     commands_.resize(n);
     for (int k = 0; k < n; ++k) {
@@ -94,6 +95,15 @@ class Team : public simulator::SimulationListener {
           navigator.AddWalls(added);
         }
       }
+      robot.estimate = pose.position;
+      if (hear_teammates_ && t - robot.last_heard_s >= 1.0) {
+        robot.last_heard_s = t;
+        for (size_t other = 0; other < robots_.size(); ++other) {
+          if (static_cast<int>(other) == k || !robots_[other].estimate) continue;
+          navigator.SetTeammate(sim_.robot_id(static_cast<int>(other)), *robots_[other].estimate,
+                                false);
+        }
+      }
       navigator.SetPose(pose, t);
       navigator.SetScan(angle_min, increment, ranges, range_max);
       const NavigationOutput out = navigator.Update(t);
@@ -124,12 +134,15 @@ class Team : public simulator::SimulationListener {
     std::unique_ptr<Navigator> navigator;
     std::unique_ptr<FrontierExplorer> frontier;
     double pose_error = 0;
-    int mode = -1;  // the field's last Mode
+    std::optional<Vec2> estimate;  // the last pose estimate's position
+    double last_heard_s = -1e9;    // when it last heard its teammates
+    int mode = -1;                 // the field's last Mode
     bool map_changed = false;
     double last_map_s = -1e9;
     ForceBreakdown forces;
   };
   const simulator::Simulation& sim_;
+  bool hear_teammates_;
   std::vector<Robot> robots_;
   std::vector<simulator::VelocityCommand> commands_;
   double max_pose_error_ = 0;

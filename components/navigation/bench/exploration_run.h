@@ -34,7 +34,10 @@ struct ExplorationOptions {
   // the run ends when robot 1 is within goal_tolerance_m of it (truth).
   std::optional<Vec2> goal;
   double goal_tolerance_m = 0.5;
-  double trace_period_s = 0;         // > 0: every robot's true pose (and field mode) to stderr
+  double trace_period_s = 0;  // > 0: every robot's true pose (and field mode) to stderr
+  // As routing delivers RobotStatus in a mission: every second each field hears its
+  // teammates' estimated positions (robot repulsion, shared exploration).
+  bool hear_teammates = true;
   FrontierExplorerOptions frontier;  // grid bounds are filled in from the world
 };
 

@@ -121,6 +121,9 @@ int main(int argc, char** argv) {
   app.add_option("--goal", goal, "X Y: the field drives robot 1 there (GOAL order), no exploring")
       ->expected(2);
   app.add_option("-p,--param", parameters, "name:=value (navigator / frontier options)");
+  bool deaf = false;
+  app.add_flag("--no-teammates", deaf,
+               "the fields do not hear their teammates' positions (they do in missions)");
   CLI11_PARSE(app, argc, argv);
 
   ExplorationOptions base;
@@ -128,6 +131,7 @@ int main(int argc, char** argv) {
   base.seed = seed;
   base.duration_s = minutes * 60;
   base.trace_period_s = trace;
+  base.hear_teammates = !deaf;
   if (goal.size() == 2) base.goal = saviour::navigation::Vec2(goal[0], goal[1]);
   base.sample_times_s.clear();
   for (double m : {1.0, 2.0, 5.0, 10.0}) {
