@@ -76,8 +76,9 @@ Status StationNode::AttachRobot(dds::Node& node, const std::string& robot) {
                                                     pose.ok() ? pose.value() : Pose2{}, segments);
           if (u == SegmentUpdate::kRejected) Bad(robot + " map segment rejected");
           if (u == SegmentUpdate::kGap) {
-            node_->logger().Info("{}: gap before map segment {}; waiting for its segment_map",
-                                 robot, msg.sequence_number());
+            // Reliable delivery resends what is missing, and the next segment_map covers it.
+            node_->logger().Info("{}: map segment {} arrived before some earlier ones", robot,
+                                 msg.sequence_number());
           }
         }));
   }
