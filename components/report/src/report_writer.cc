@@ -8,6 +8,8 @@
 #include <map>
 #include <sstream>
 
+#include "saviour/dds/xml_escape.h"
+
 namespace saviour::report {
 namespace {
 
@@ -22,29 +24,6 @@ std::string Number(double value, int decimals = 2) {
   char text[48];
   std::snprintf(text, sizeof(text), "%.*f", decimals, value);
   return text;
-}
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // "robot1/3" -> "robot1_3": a victim id as a file name.
@@ -103,7 +82,7 @@ class Panel {
   }
   void Label(std::ostream& out, const Vec2& at, const std::string& text, double dx = 8) const {
     out << "<text x=\"" << Number(X(at.x()) + dx, 1) << "\" y=\"" << Number(Y(at.y()) - 6, 1)
-        << "\" font-size=\"11\">" << Escape(text) << "</text>\n";
+        << "\" font-size=\"11\">" << dds::EscapeXml(text) << "</text>\n";
   }
 
  private:
@@ -205,7 +184,8 @@ std::string RenderMapSvg(const simulator::World& world, const MissionRecord& rec
   for (const auto& [id, colour] : colours) {
     out << "<rect x=\"" << Number(x, 0) << "\" y=\"" << Number(y - 9, 0)
         << "\" width=\"14\" height=\"4\" fill=\"" << colour << "\"/><text x=\"" << Number(x + 18, 0)
-        << "\" y=\"" << Number(y - 4, 0) << "\" font-size=\"12\">" << Escape(id) << "</text>\n";
+        << "\" y=\"" << Number(y - 4, 0) << "\" font-size=\"12\">" << dds::EscapeXml(id)
+        << "</text>\n";
     x += 80;
   }
   out << "<text x=\"" << Number(x, 0) << "\" y=\"" << Number(y - 4, 0)
@@ -327,12 +307,14 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
 
   std::ostringstream html;
   html << "<!doctype html>\n<html><head><meta charset=\"utf-8\"><title>Saviour mission report: "
-       << Escape(inputs.world->name) << "</title>\n<style>body{font-family:sans-serif;margin:2em;"
+       << dds::EscapeXml(inputs.world->name)
+       << "</title>\n<style>body{font-family:sans-serif;margin:2em;"
        << "max-width:1200px}table{border-collapse:collapse;margin:0.5em 0 1.5em}td,th{border:1px "
        << "solid #ccc;padding:3px 8px;text-align:right}th{background:#f0f0f0}td:first-child,"
        << "th:first-child{text-align:left}img.photo{height:96px}</style></head><body>\n";
-  html << "<h1>Mission report: " << Escape(inputs.world->name) << "</h1>\n<p>"
-       << Escape(SummaryText(inputs)) << "</p>\n<p>Recording: <code>" << Escape(inputs.recording)
+  html << "<h1>Mission report: " << dds::EscapeXml(inputs.world->name) << "</h1>\n<p>"
+       << dds::EscapeXml(SummaryText(inputs)) << "</p>\n<p>Recording: <code>"
+       << dds::EscapeXml(inputs.recording)
        << "</code>; figures also in <a href=\"report.json\">report.json</a>.</p>\n";
   html << "<h2>Map</h2>\n<img src=\"map.svg\" alt=\"true and merged map\">\n";
   html << "<h2>Exploration</h2>\n<img src=\"explored.svg\" alt=\"explored fraction over time\">\n";
@@ -341,7 +323,7 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
        << "<th>final error (m)</th><th>poses judged</th><th>distance (m)</th><th>collisions</th>"
        << "</tr>\n";
   for (const RobotScore& r : score.robots) {
-    html << "<tr><td>" << Escape(r.id) << "</td><td>" << Number(r.ate_rmse_m) << "</td><td>"
+    html << "<tr><td>" << dds::EscapeXml(r.id) << "</td><td>" << Number(r.ate_rmse_m) << "</td><td>"
          << Number(r.max_error_m) << "</td><td>" << Number(r.final_error_m) << "</td><td>"
          << r.matched_poses << "</td><td>" << Number(r.distance_m, 1) << "</td><td>" << r.collisions
          << "</td></tr>\n";
@@ -359,14 +341,14 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
     const auto report =
         std::find_if(record.victims.begin(), record.victims.end(),
                      [&](const ReportedVictim& r) { return r.victim_id == v.victim_id; });
-    html << "<tr><td>" << Escape(v.victim_id) << "</td><td>" << Escape(v.robot_id) << "</td><td>("
-         << Number(v.position.x()) << ", " << Number(v.position.y()) << ")</td><td>"
-         << Escape(v.nearest_true_id) << "</td><td>"
+    html << "<tr><td>" << dds::EscapeXml(v.victim_id) << "</td><td>" << dds::EscapeXml(v.robot_id)
+         << "</td><td>(" << Number(v.position.x()) << ", " << Number(v.position.y()) << ")</td><td>"
+         << dds::EscapeXml(v.nearest_true_id) << "</td><td>"
          << (std::isfinite(v.error_m) ? Number(v.error_m) : "-") << "</td><td>"
          << (v.true_positive ? "found"
              : v.duplicate   ? "duplicate"
                              : "false")
-         << "</td><td>" << Escape(report != record.victims.end() ? report->detector : "")
+         << "</td><td>" << dds::EscapeXml(report != record.victims.end() ? report->detector : "")
          << "</td><td>";
     if (report != record.victims.end() && !report->jpeg.empty()) {
       const std::string photo = "victims/" + FileStem(v.victim_id) + ".jpg";
@@ -382,9 +364,9 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
     const bool distinct = flow.distinct_onboard > 0;
     const uint64_t sent = distinct ? flow.distinct_onboard : flow.onboard;
     const uint64_t heard = distinct ? flow.distinct_at_station : flow.at_station;
-    html << "<tr><td>" << Escape(flow.topic) << (distinct ? " (distinct)" : "") << "</td><td>"
-         << sent << "</td><td>" << heard << "</td><td>" << Percent(Ratio(heard, sent))
-         << "</td></tr>\n";
+    html << "<tr><td>" << dds::EscapeXml(flow.topic) << (distinct ? " (distinct)" : "")
+         << "</td><td>" << sent << "</td><td>" << heard << "</td><td>"
+         << Percent(Ratio(heard, sent)) << "</td></tr>\n";
   }
   html << "</table>\n<p>Poses and status cross the air at a lower rate than they are published "
        << "(docs/TOPICS.md), so their ratio is the air rate, not a loss; map segments and victim "
@@ -395,7 +377,7 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
          << "<th>delivered</th><th>unacknowledged</th></tr>\n";
     for (const nlohmann::json& node : inputs.radio) {
       auto count = [&](const char* key) { return node.value(key, uint64_t{0}); };
-      html << "<tr><td>" << Escape(node.value("id", std::string("?"))) << "</td><td>"
+      html << "<tr><td>" << dds::EscapeXml(node.value("id", std::string("?"))) << "</td><td>"
            << count("frames_sent") << "</td><td>"
            << Number(static_cast<double>(count("data_bytes_sent")) / 1000, 1) << "</td><td>"
            << Number(static_cast<double>(count("control_bytes_sent")) / 1000, 1) << "</td><td>"
@@ -413,7 +395,7 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
     html << "<h2>Components</h2>\n<table><tr><th>component</th><th>exit code</th><th>run (s)</th>"
          << "<th>CPU (s)</th><th>CPU (%)</th><th>peak memory (MB)</th></tr>\n";
     for (const nlohmann::json& c : components) {
-      html << "<tr><td>" << Escape(c.value("name", std::string("?"))) << "</td><td>"
+      html << "<tr><td>" << dds::EscapeXml(c.value("name", std::string("?"))) << "</td><td>"
            << c.value("exit_code", -1) << "</td><td>" << Number(c.value("run_s", 0.0), 1)
            << "</td><td>" << Number(c.value("cpu_s", 0.0), 1) << "</td><td>"
            << Number(c.value("cpu_percent", 0.0), 0) << "</td><td>"

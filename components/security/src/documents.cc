@@ -3,31 +3,10 @@
 #include <ctime>
 #include <sstream>
 
+#include "saviour/dds/xml_escape.h"
+
 namespace saviour::security {
 namespace {
-
-std::string Escape(const std::string& text) {
-  std::string out;
-  for (char c : text) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 const char* Bool(bool value) { return value ? "true" : "false"; }
 
@@ -41,7 +20,8 @@ void Domains(std::ostringstream& out, const GovernanceOptions& g, const char* in
 void Topics(std::ostringstream& out, const char* element, const std::vector<std::string>& topics) {
   if (topics.empty()) return;
   out << "        <" << element << ">\n          <topics>\n";
-  for (const auto& topic : topics) out << "            <topic>" << Escape(topic) << "</topic>\n";
+  for (const auto& topic : topics)
+    out << "            <topic>" << dds::EscapeXml(topic) << "</topic>\n";
   out << "          </topics>\n        </" << element << ">\n";
 }
 
@@ -96,8 +76,8 @@ std::string PermissionsXml(const Grant& grant, const std::string& subject,
       << "<dds xmlns:xsi=\"http://www.w3.org/2001/XMLSchema-instance\" "
          "xsi:noNamespaceSchemaLocation=\"http://www.omg.org/spec/DDS-Security/20170801/"
          "omg_shared_ca_permissions.xsd\">\n"
-      << "  <permissions>\n    <grant name=\"" << Escape(grant.enclave) << "\">\n"
-      << "      <subject_name>" << Escape(subject) << "</subject_name>\n"
+      << "  <permissions>\n    <grant name=\"" << dds::EscapeXml(grant.enclave) << "\">\n"
+      << "      <subject_name>" << dds::EscapeXml(subject) << "</subject_name>\n"
       << "      <validity>\n        <not_before>" << IsoTimeUtc(not_before_s)
       << "</not_before>\n        <not_after>" << IsoTimeUtc(not_after_s)
       << "</not_after>\n      </validity>\n";
