@@ -214,7 +214,7 @@ struct CommandLine {
   std::string models = std::string(SAVIOUR_SOURCE_DIR) + "/components/victim_detection/models";
   std::string haar = SAVIOUR_HAARCASCADES_DIR;
   std::string peers;
-  bool no_gating = false;
+  bool skin_gating = DetectorOptions().skin_gating;
 };
 CommandLine& Line() {
   static CommandLine line;
@@ -229,7 +229,8 @@ void add_node_options(CLI::App* app) {
   app->add_option("--models", c.models, "Folder of the trained models")->capture_default_str();
   app->add_option("--haar-dir", c.haar, "opencv-data Haar cascades")->capture_default_str();
   app->add_option("--peers", c.peers, "Other robots whose reports to fuse, comma-separated");
-  app->add_flag("--no-skin-gating", c.no_gating, "Search whole images, not only near skin");
+  app->add_flag("--skin-gating,!--no-skin-gating", c.skin_gating,
+                "Trained detectors look only near skin (faster, misses victims showing none)");
   app->footer(
       "Node arguments: --domain D --use-sim-time --dds VENDOR --qos-file F --params-file F\n"
       "-p name:=value --log-level L. Parameters: components/victim_detection/README.md.");
@@ -249,7 +250,7 @@ int RunVictimNode(const std::vector<std::string>& remaining) {
   options.models_dir = c.models;
   options.haar_dir = c.haar;
   options.lbp_dir = (std::filesystem::path(c.haar).parent_path() / "lbpcascades").string();
-  options.detector.skin_gating = !c.no_gating;
+  options.detector.skin_gating = c.skin_gating;
   std::stringstream peers(c.peers);
   for (std::string peer; std::getline(peers, peer, ',');) {
     if (!peer.empty()) options.peers.push_back(peer);

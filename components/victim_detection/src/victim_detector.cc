@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <opencv2/imgproc.hpp>
 
 namespace saviour::victims {
@@ -30,6 +31,17 @@ std::vector<cv::Rect> MergeAreas(std::vector<cv::Rect> areas) {
 }
 
 }  // namespace
+
+bool IsColourless(const cv::Mat& rgb, int tolerance) {
+  for (int y = 0; y < rgb.rows; ++y) {
+    const cv::Vec3b* row = rgb.ptr<cv::Vec3b>(y);
+    for (int x = 0; x < rgb.cols; ++x) {
+      const cv::Vec3b& p = row[x];
+      if (std::abs(p[0] - p[1]) > tolerance || std::abs(p[1] - p[2]) > tolerance) return false;
+    }
+  }
+  return true;
+}
 
 cv::Rect UprightSearchArea(const cv::Rect& s, const cv::Size& image) {
   // A face is about a third of the head-and-shoulders width and sits in its upper half; the
@@ -138,7 +150,7 @@ Result<FrameDetections> VictimDetector::Detect(const cv::Mat& rgb) {
     }
     lap(&out.lying_ms);
   }
-  const bool faces_near_skin = skin_.Learned() && options_.trained;
+  const bool faces_near_skin = skin_.Learned() && options_.trained && !IsColourless(rgb);
   if (cascades_ && options_.stock_faces && (!faces_near_skin || !face_areas.empty())) {
     const auto faces =
         cascades_->Faces(gray, faces_near_skin ? face_areas : std::vector<cv::Rect>{});

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 #include <random>
 
 namespace saviour::victims {
@@ -69,6 +72,51 @@ TEST(VictimDetectorTest, SearchAreasAroundSkinStayInsideTheImage) {
     EXPECT_EQ(u & skin, skin & cv::Rect({0, 0}, image));  // contains the skin
     EXPECT_EQ(l & skin, skin & cv::Rect({0, 0}, image));
   }
+}
+
+TEST(VictimDetectorTest, ColourlessImagesAreToldFromColourOnes) {
+  EXPECT_TRUE(IsColourless(cv::Mat(40, 40, CV_8UC3, cv::Scalar(90, 90, 90))));
+  EXPECT_TRUE(IsColourless(cv::Mat(40, 40, CV_8UC3, cv::Scalar(90, 92, 91))));  // within 2 levels
+  cv::Mat one_pixel(40, 40, CV_8UC3, cv::Scalar(90, 90, 90));
+  one_pixel.at<cv::Vec3b>(39, 39) = {200, 150, 120};
+  EXPECT_FALSE(IsColourless(one_pixel));
+}
+
+// The victim photo on a grey wall, in colour and as a grey image: in the grey one there is no
+// skin to search near, so faces are searched in the whole image.
+TEST(VictimDetectorTest, FacesAreFoundInAGreyImageWithoutSkin) {
+  const cv::Mat rgba =
+      cv::imread(std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/textures/victim_person.png",
+                 cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(rgba.type(), CV_8UC4);
+  cv::Mat scene(240, 320, CV_8UC3, cv::Scalar(128, 128, 128));
+  cv::Mat bgr;
+  cv::cvtColor(rgba, bgr, cv::COLOR_BGRA2BGR);
+  const cv::Rect place(90, 20, rgba.cols, rgba.rows);
+  std::vector<cv::Mat> channels;
+  cv::split(rgba, channels);
+  bgr.copyTo(scene(place), channels[3]);
+  cv::Mat rgb, grey, grey_rgb;
+  cv::cvtColor(scene, rgb, cv::COLOR_BGR2RGB);
+  cv::cvtColor(scene, grey, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(grey, grey_rgb, cv::COLOR_GRAY2RGB);
+  auto detector = Detector(false);
+  ASSERT_NE(detector, nullptr);
+  auto has_face = [](const FrameDetections& d) {
+    for (const auto& p : d.parts) {
+      if (p.kind == PartKind::kFrontalFace) return true;
+    }
+    return false;
+  };
+  auto colour = detector->Detect(rgb);
+  ASSERT_TRUE(colour.ok());
+  const auto& regions = colour.value().skin;
+  EXPECT_TRUE(std::any_of(regions.begin(), regions.end(), [](const auto& r) { return r.is_skin; }));
+  EXPECT_TRUE(has_face(colour.value()));
+  auto grey_result = detector->Detect(grey_rgb);
+  ASSERT_TRUE(grey_result.ok());
+  EXPECT_TRUE(has_face(grey_result.value()));
+  EXPECT_FALSE(grey_result.value().victims.empty());
 }
 
 }  // namespace

@@ -125,8 +125,9 @@ int main(int argc, char** argv) {
   eval->add_option("--threads", threads, "OpenCV threads (1: one core)")->capture_default_str();
   std::vector<double> sweep;
   eval->add_option("--sweep", sweep, "Trained-detector margin thresholds to score (one row each)");
-  double threshold = 1.0, hog_scale = 1.1;
-  int hog_stride = 4;
+  const DetectorOptions defaults;
+  double threshold = defaults.upright_threshold, hog_scale = defaults.hog_scale;
+  int hog_stride = defaults.hog_stride_px;
   bool no_faces = false, no_baseline = false;
   eval->add_flag("--no-baseline", no_baseline, "Leave out the stock-cascade baseline");
   eval->add_option("--hog-scale", hog_scale, "HOG pyramid step")->capture_default_str();
@@ -143,8 +144,9 @@ int main(int argc, char** argv) {
   CLI::App* detect = app.add_subcommand("detect", "Detect victims in image files");
   detect->add_option("images", images, "Image files")->required();
   detect->add_option("--models", models_dir, "Folder of the models")->capture_default_str();
-  bool no_gating = false;
-  detect->add_flag("--no-skin-gating", no_gating, "Search the whole image, not only near skin");
+  bool skin_gating = defaults.skin_gating;
+  detect->add_flag("--skin-gating,!--no-skin-gating", skin_gating,
+                   "Trained detectors look only near skin (faster, misses victims showing none)");
   std::string photos_dir;
   CLI::App* photos = app.add_subcommand(
       "photos", "Detector on Debian's photos (python3-skimage data: people, other scenes, LFW)");
@@ -351,7 +353,7 @@ int main(int argc, char** argv) {
 
   // detect
   DetectorOptions options;
-  options.skin_gating = !no_gating;
+  options.skin_gating = skin_gating;
   auto detector = VictimDetector::Create(options, models_dir, haar_dir, LbpDir(haar_dir));
   if (!detector.ok()) {
     std::cerr << "error: " << detector.status().message() << "\n";

@@ -18,11 +18,16 @@
 
 namespace saviour::victims {
 
+// The defaults are what the node runs in missions: skin gating with a 4 px window step. The
+// setting that meets the evaluation goals (docs/PERFORMANCE.md: gating off, 8 px step, pyramid
+// 1.07, margin 0.6) made false lying reports and missed the victim in mission scenarios.
 struct DetectorOptions {
   bool skin_gating = true;         // the trained detectors only look around skin regions
   bool trained = true;             // our HOG + SVM detectors
   bool stock_faces = true;         // Haar frontal, LBP profile faces: near skin (as the paper
-                                   // does) with the trained detectors, else in the whole image
+                                   // does) with the trained detectors, else in the whole image;
+                                   // in an image without colour, where skin cannot be told,
+                                   // in the whole image too
   bool stock_bodies = false;       // Haar upper/full/lower body (slow, weak on our victims)
   double upright_threshold = 1.0;  // SVM margins above which a window is a candidate
   double lying_threshold = 1.0;
@@ -30,6 +35,10 @@ struct DetectorOptions {
   int hog_stride_px = 4;   // window step
   CombinerOptions combiner;
 };
+
+// True when every pixel of `rgb` (CV_8UC3) is grey to within `tolerance` levels: a monochrome
+// camera, or a grey photo stored as RGB. Skin colour says nothing about such an image.
+bool IsColourless(const cv::Mat& rgb, int tolerance = 2);
 
 // The file names under a models folder.
 struct ModelFiles {
