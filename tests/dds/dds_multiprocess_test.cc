@@ -83,6 +83,23 @@ TEST(DdsMultiprocessTest, TransientLocalLateJoinerGetsLastStateOfEachRobot) {
   EXPECT_NEAR(summary["robots"]["robot2"]["last_battery"].get<double>(), 0.96, 1e-6);
 }
 
+// A keep-all transient-local writer keeps every sample for late joiners, not only the last of
+// each instance: Cyclone's durability service history defaults to keep-last 1 unless it is set
+// from the writer's history (found by the lossy-link test, whose writer sometimes began before
+// discovery had matched its reader).
+TEST(DdsMultiprocessTest, TransientLocalLateJoinerOfAKeepAllWriterGetsEverySample) {
+  Subprocess pub(Pub({kPeer, "pub", "--qos", "events", "--count", "5", "--linger", "30"}, 15));
+  ASSERT_TRUE(pub.WaitForOutput("published 5", 15s)) << pub.err();
+  auto sub = RunProcess(
+      Sub({kPeer, "sub", "--qos", "events", "--expect", "5", "--settle", "1", "--timeout", "15"},
+          15),
+      30s);
+  ASSERT_EQ(sub.exit_code, 0) << sub.err;
+  auto summary = LastJsonLine(sub.out);
+  EXPECT_EQ(summary["received"], 5) << summary.dump();
+  EXPECT_TRUE(summary["in_order"]);
+}
+
 TEST(DdsMultiprocessTest, ReliableDeliversEverySampleInOrder) {
   Subprocess sub(Sub({kPeer, "sub", "--qos", "events", "--expect", "2000", "--timeout", "30"}, 23));
   ASSERT_TRUE(sub.WaitForOutput("subscribed", 10s));

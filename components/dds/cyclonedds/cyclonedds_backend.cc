@@ -53,14 +53,17 @@ dds_qos_t* MakeQos(const QosProfile& profile) {
   dds_qset_durability(qos, profile.durability == QosProfile::Durability::kTransientLocal
                                ? DDS_DURABILITY_TRANSIENT_LOCAL
                                : DDS_DURABILITY_VOLATILE);
-  if (profile.history == QosProfile::History::kKeepAll) {
-    dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
-  } else {
-    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, profile.depth);
-  }
-  dds_qset_resource_limits(qos,
-                           profile.max_samples > 0 ? profile.max_samples : DDS_LENGTH_UNLIMITED,
-                           DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  const bool keep_all = profile.history == QosProfile::History::kKeepAll;
+  const dds_history_kind_t history = keep_all ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST;
+  const int32_t depth = keep_all ? 0 : profile.depth;
+  dds_qset_history(qos, history, depth);
+  const int32_t max_samples = profile.max_samples > 0 ? profile.max_samples : DDS_LENGTH_UNLIMITED;
+  dds_qset_resource_limits(qos, max_samples, DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  // What a transient-local writer keeps for late joiners is the durability service's history,
+  // which Cyclone defaults to keep-last 1: a keep-all or deeper writer would replay only the
+  // last sample of each instance. Keep what the writer's own history keeps (as Fast DDS does).
+  dds_qset_durability_service(qos, 0, history, depth, max_samples, DDS_LENGTH_UNLIMITED,
+                              DDS_LENGTH_UNLIMITED);
   if (profile.deadline_s) dds_qset_deadline(qos, ToDuration(*profile.deadline_s));
   if (profile.lifespan_s) dds_qset_lifespan(qos, ToDuration(*profile.lifespan_s));
   dds_qset_liveliness(
