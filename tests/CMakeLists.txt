@@ -50,9 +50,7 @@ saviour_test(cross_vendor_test SRCS wire/cross_vendor_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 180)
 add_dependencies(cross_vendor_test wire_fixture wire_reader)
 
-# Two hosts in network namespaces over a lossy veth link (root). Pairs with a Cyclone writer
-# lost one sample (or stalled) in about 1 run of 20 (docs/VENDORS.md, vendors issue): they are
-# labelled known_flaky, which scripts/test leaves out unless asked (scripts/test -L known_flaky).
+# Two hosts in network namespaces over a lossy veth link (root), every vendor pair.
 add_executable(lossy_link_test net/lossy_link_test.cc)
 set_target_properties(lossy_link_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
 target_compile_options(lossy_link_test PRIVATE ${SAVIOUR_WARNINGS})
@@ -63,7 +61,6 @@ add_dependencies(lossy_link_test dds_peer)
 add_test(NAME LossyLinkTest.FastDdsWriters COMMAND lossy_link_test --gtest_filter=*/fastdds_to_*)
 add_test(NAME LossyLinkTest.CycloneWriters COMMAND lossy_link_test --gtest_filter=*/cyclonedds_to_*)
 set_tests_properties(LossyLinkTest.FastDdsWriters LossyLinkTest.CycloneWriters PROPERTIES TIMEOUT 300)
-set_tests_properties(LossyLinkTest.CycloneWriters PROPERTIES LABELS known_flaky)
 
 # Every C++ file is clang-formatted (.clang-format, Google base).
 find_program(CLANG_FORMAT clang-format)

@@ -184,17 +184,28 @@ int main(int argc, char** argv) {
       std::chrono::milliseconds(static_cast<int>(timeout_s * 1000)));
   node.executor().SpinUntil([] { return false; },
                             std::chrono::milliseconds(static_cast<int>(settle_s * 1000)));
-  summary["received"] = received;
+  // Short of the expected count, take once more without waiting for a notification: samples
+  // found now were in the reader's history all along, but the vendor never announced them.
+  const int announced = received;
+  if (received < expect) subscription->Execute();
+  summary["received"] = announced;
+  summary["found_unannounced"] = received - announced;
   summary["in_order"] = in_order;
   summary["matched"] = subscription->MatchedPublications();
   summary["incompatible_qos"] = subscription->counters().incompatible_qos;
   summary["policy"] = subscription->counters().last_incompatible_policy;
   summary["deadline_missed"] = subscription->counters().deadline_missed;
   summary["alive_writers"] = subscription->counters().alive_writers;
+  summary["samples_lost"] = subscription->counters().samples_lost;
   summary["max_alive_writers"] = max_alive_writers;
   nlohmann::ordered_json robots_json = nlohmann::ordered_json::object();
   for (const auto& [id, seen] : per_robot) {
-    robots_json[id] = {{"count", seen.size()}, {"last_battery", last_battery[id]}};
+    // The first gaps in what arrived: which samples a failed delivery lost.
+    nlohmann::ordered_json gaps = nlohmann::ordered_json::array();
+    for (size_t i = 1; i < seen.size() && gaps.size() < 10; ++i) {
+      if (seen[i] != seen[i - 1] + 1) gaps.push_back({seen[i - 1], seen[i]});
+    }
+    robots_json[id] = {{"count", seen.size()}, {"last_battery", last_battery[id]}, {"gaps", gaps}};
   }
   summary["robots"] = robots_json;
   if (kind == "image") {

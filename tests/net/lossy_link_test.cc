@@ -98,7 +98,7 @@ TEST_P(LossyLinkTest, ReliableDeliversEverySampleInOrderDespiteTwentyPercentLoss
   pub.Wait(10s);
   EXPECT_EQ(summary["received"], kSamples)
       << writer_vendor << " -> " << reader_vendor << "\npublisher: " << pub.out() << pub.err()
-      << "\nsubscriber: " << sub.err();
+      << "\nsubscriber: " << sub.err() << "\nsummary: " << summary.dump();
   EXPECT_TRUE(summary["in_order"]);
   EXPECT_GT(link.Dropped(), 20) << "the link did not lose packets: the test proved nothing";
 }
