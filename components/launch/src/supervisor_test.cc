@@ -188,7 +188,10 @@ TEST_F(SupervisorTest, EscalatesToSigkillForProcessesThatIgnoreSignals) {
   // The stubborn one and its child (the sleep) ignore SIGINT and SIGTERM.
   Add("stubborn", "trap '' INT TERM; echo $$ > " + (dir_ / "stubborn.pid").string() +
                       "; sleep 60 & echo $! > " + (dir_ / "child.pid").string() + "; wait");
-  ComponentSpec& boss = Add("boss", "sleep 0.5");
+  // The boss ends the launch only once the stubborn one has set its traps and started its
+  // child, however slowly a loaded machine starts shells.
+  ComponentSpec& boss =
+      Add("boss", "while [ ! -s " + (dir_ / "child.pid").string() + " ]; do sleep 0.05; done");
   boss.required = true;
   Supervisor supervisor(description_, Options());
   EXPECT_EQ(supervisor.Run(), 0);
@@ -197,6 +200,10 @@ TEST_F(SupervisorTest, EscalatesToSigkillForProcessesThatIgnoreSignals) {
   for (const char* file : {"stubborn.pid", "child.pid"}) {
     const pid_t pid = PidFrom(file);
     ASSERT_GT(pid, 0) << file;
+    // kill() returns before the killed process is gone: give the kernel a moment.
+    for (int i = 0; i < 100 && Alive(pid); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
     EXPECT_FALSE(Alive(pid)) << file;
   }
 }
