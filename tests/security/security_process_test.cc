@@ -367,7 +367,9 @@ TEST_F(SecurityProcessTest, ASecuredMissionRunsAndHidesItsTopicsFromPlainPartici
         {"/usr/bin/env", "SAVIOUR_KEYSTORE=" + keystore, "SAVIOUR_ENCLAVE=/station/operator",
          kSaviour, "topic", "list", "--domain", "43", "--dds", vendor, "--wait", "5"},
         60s);
-    ASSERT_EQ(launch.Wait(240s), 0) << launch.out() << launch.err();
+    // components.json says which component failed; without it the launcher itself did.
+    ASSERT_EQ(launch.Wait(240s), 0) << launch.out() << launch.err()
+                                    << "\ncomponents.json: " << Read(run_dir + "/components.json");
     EXPECT_EQ(plain.out.find("/robot1/scan"), std::string::npos) << plain.out;
     EXPECT_NE(member.out.find("/robot1/scan"), std::string::npos) << member.out << member.err;
     EXPECT_NE(launch.out().find("required component sim exited with code 0"), std::string::npos);
