@@ -3,6 +3,7 @@
 // `saviour bag play` keeps the recorded timing. Prints a Markdown table (docs/PERFORMANCE.md).
 //
 //   bag_benchmark [--seconds S] [--scales 1,4,8] [--dir DIR] [--domain D] [--compression zstd]
+//                 [--keep 1]   (leave the recordings in DIR, e.g. for saviour bag info)
 //
 // Traffic per robot at scale 1 (docs/TOPICS.md rates): scan 10 Hz (181 rays), odom 20 Hz,
 // camera image 5 Hz (320x240 rgb8, 230 KB), compressed image 1 Hz (20 KB), battery 1 Hz,
@@ -238,6 +239,7 @@ int main(int argc, char** argv) {
   std::string compression = "zstd";
   int domain = 83;
   bool writer_only = true;
+  bool keep = false;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i], v = argv[i + 1];
     if (a == "--seconds") {
@@ -254,6 +256,8 @@ int main(int argc, char** argv) {
       compression = v;
     } else if (a == "--writer-only") {
       writer_only = v == "1" || v == "true";
+    } else if (a == "--keep") {
+      keep = v == "1" || v == "true";
     } else {
       std::cerr << "unknown argument " << a << "\n";
       return 2;
@@ -353,6 +357,12 @@ int main(int argc, char** argv) {
     std::printf("\nplayback of the %.0fx recording: %s", runs[0].scale, play.out.c_str());
     if (play.exit_code != 0) std::cerr << play.err;
   }
-  for (const Run& r : runs) std::remove(r.file.c_str());
+  for (const Run& r : runs) {
+    if (keep) {
+      std::printf("kept %s\n", r.file.c_str());
+    } else {
+      std::remove(r.file.c_str());
+    }
+  }
   return 0;
 }
