@@ -105,13 +105,14 @@ class OfficeRobot {
                    60s);
     return pub.exit_code == 0;
   }
-  // Polls ground truth until the robot is within `tolerance` of (x, y) or `timeout` passes.
+  // Polls ground truth until the robot is within `tolerance` of (x, y) or `timeout` passes;
+  // returns the last truth read (kept when the simulator has ended meanwhile).
   std::optional<Truth> WaitUntilNear(double x, double y, double tolerance,
                                      std::chrono::seconds timeout) {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     std::optional<Truth> last;
     while (std::chrono::steady_clock::now() < deadline) {
-      last = ReadTruth(base_);
+      if (auto truth = ReadTruth(base_)) last = truth;
       if (last && std::hypot(last->x - x, last->y - y) < tolerance) return last;
       std::this_thread::sleep_for(2s);
     }
@@ -130,13 +131,15 @@ class OfficeRobot {
 };
 
 TEST(NavigationProcessTest, ReachesAGoalAcrossTheOfficeWithoutCollision) {
-  OfficeRobot robot(121);
+  // Simulated and wall time budgets are generous: a loaded CI machine slows the robot's loop
+  // (the door run takes about 115 s wall on a quiet machine, over 200 s once in CI).
+  OfficeRobot robot(121, kWorlds + "/office.yaml", "1.2 14.4 0", 900);
   ASSERT_TRUE(robot.Ready());
   ASSERT_TRUE(
       robot.Order("command_id: 1, kind: 1, goal: {position: {x: 30.0, y: 15.0}, "
                   "orientation: {w: 1.0}}"));
-  const auto truth = robot.WaitUntilNear(30.0, 15.0, 0.8, 240s);
-  ASSERT_TRUE(truth);
+  const auto truth = robot.WaitUntilNear(30.0, 15.0, 0.8, 420s);
+  ASSERT_TRUE(truth) << "no ground truth was ever read\n" << robot.Logs();
   EXPECT_LT(std::hypot(truth->x - 30.0, truth->y - 15.0), 0.8)
       << "stopped at (" << truth->x << ", " << truth->y << ") after " << truth->sim_time_s << " s\n"
       << robot.Logs();
@@ -144,15 +147,15 @@ TEST(NavigationProcessTest, ReachesAGoalAcrossTheOfficeWithoutCollision) {
 }
 
 TEST(NavigationProcessTest, FollowsAPathThroughADoorIntoTheOpenPlanArea) {
-  OfficeRobot robot(124);
+  OfficeRobot robot(124, kWorlds + "/office.yaml", "1.2 14.4 0", 900);
   ASSERT_TRUE(robot.Ready());
   // Down the corridor, through door10 (2 m wide, x 34..36 at y = 16.5), between the desks.
   ASSERT_TRUE(robot.Order(
       "command_id: 1, kind: 2, path: [{position: {x: 12.0, y: 15.0}, orientation: {w: 1.0}}, "
       "{position: {x: 35.0, y: 15.0}, orientation: {w: 1.0}}, {position: {x: 35.0, y: 18.0}, "
       "orientation: {w: 1.0}}, {position: {x: 35.5, y: 21.5}, orientation: {w: 1.0}}]"));
-  const auto truth = robot.WaitUntilNear(35.5, 21.5, 0.8, 240s);
-  ASSERT_TRUE(truth);
+  const auto truth = robot.WaitUntilNear(35.5, 21.5, 0.8, 420s);
+  ASSERT_TRUE(truth) << "no ground truth was ever read\n" << robot.Logs();
   EXPECT_LT(std::hypot(truth->x - 35.5, truth->y - 21.5), 0.8)
       << "stopped at (" << truth->x << ", " << truth->y << ") after " << truth->sim_time_s << " s\n"
       << robot.Logs();
@@ -168,7 +171,7 @@ TEST(NavigationProcessTest, EscapesAUTrapToTheGoalWithoutCollision) {
   ASSERT_TRUE(robot.Order(
       "command_id: 1, kind: 1, goal: {position: {x: 13.0, y: 5.0}, orientation: {w: 1.0}}"));
   const auto truth = robot.WaitUntilNear(13.0, 5.0, 0.8, 400s);
-  ASSERT_TRUE(truth);
+  ASSERT_TRUE(truth) << "no ground truth was ever read\n" << robot.Logs();
   EXPECT_LT(std::hypot(truth->x - 13.0, truth->y - 5.0), 0.8)
       << "stopped at (" << truth->x << ", " << truth->y << ") after " << truth->sim_time_s << " s\n"
       << robot.Logs();
