@@ -4,6 +4,7 @@
 // range of domains (--domain-offset) so all run in parallel.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -66,18 +67,32 @@ TEST(DdsMultiprocessTest, KeyedInstancesPerRobotArriveInOrder) {
   }
 }
 
+// A writer publishes `count` samples on `qos` for each of `robots` (comma-separated) and stays
+// up; once everything is published a subscriber joins, listens until it has `expect` samples
+// and 1 s more, and its summary is returned (an empty object, with a failure, if it cannot run).
+nlohmann::json LateJoinerSummary(const std::string& qos, const std::string& robots, int count,
+                                 int expect, int domain) {
+  Subprocess pub(Pub({kPeer, "pub", "--qos", qos, "--robots", robots, "--count",
+                      std::to_string(count), "--linger", "30"},
+                     domain));
+  const int robot_count = static_cast<int>(std::count(robots.begin(), robots.end(), ',')) + 1;
+  if (!pub.WaitForOutput("published " + std::to_string(count * robot_count), 15s)) {
+    ADD_FAILURE() << "the writer did not publish: " << pub.err();
+    return nlohmann::json::object();
+  }
+  auto sub = RunProcess(Sub({kPeer, "sub", "--qos", qos, "--expect", std::to_string(expect),
+                             "--settle", "1", "--timeout", "15"},
+                            domain),
+                        30s);
+  if (sub.exit_code != 0) {
+    ADD_FAILURE() << "the late joiner failed: " << sub.err;
+    return nlohmann::json::object();
+  }
+  return LastJsonLine(sub.out);
+}
+
 TEST(DdsMultiprocessTest, TransientLocalLateJoinerGetsLastStateOfEachRobot) {
-  Subprocess pub(Pub({kPeer, "pub", "--qos", "state", "--robots", "robot1,robot2", "--count", "5",
-                      "--linger", "30"},
-                     22));
-  ASSERT_TRUE(pub.WaitForOutput("published 10", 15s)) << pub.err();
-  // Joins after everything was published.
-  auto sub = RunProcess(
-      Sub({kPeer, "sub", "--qos", "state", "--expect", "2", "--settle", "1", "--timeout", "15"},
-          22),
-      30s);
-  ASSERT_EQ(sub.exit_code, 0) << sub.err;
-  auto summary = LastJsonLine(sub.out);
+  auto summary = LateJoinerSummary("state", "robot1,robot2", 5, 2, 22);
   EXPECT_EQ(summary["received"], 2);  // depth 1 per instance
   EXPECT_NEAR(summary["robots"]["robot1"]["last_battery"].get<double>(), 0.96, 1e-6);
   EXPECT_NEAR(summary["robots"]["robot2"]["last_battery"].get<double>(), 0.96, 1e-6);
@@ -88,14 +103,7 @@ TEST(DdsMultiprocessTest, TransientLocalLateJoinerGetsLastStateOfEachRobot) {
 // from the writer's history (found by the lossy-link test, whose writer sometimes began before
 // discovery had matched its reader).
 TEST(DdsMultiprocessTest, TransientLocalLateJoinerOfAKeepAllWriterGetsEverySample) {
-  Subprocess pub(Pub({kPeer, "pub", "--qos", "events", "--count", "5", "--linger", "30"}, 15));
-  ASSERT_TRUE(pub.WaitForOutput("published 5", 15s)) << pub.err();
-  auto sub = RunProcess(
-      Sub({kPeer, "sub", "--qos", "events", "--expect", "5", "--settle", "1", "--timeout", "15"},
-          15),
-      30s);
-  ASSERT_EQ(sub.exit_code, 0) << sub.err;
-  auto summary = LastJsonLine(sub.out);
+  auto summary = LateJoinerSummary("events", "robot1", 5, 5, 15);
   EXPECT_EQ(summary["received"], 5) << summary.dump();
   EXPECT_TRUE(summary["in_order"]);
 }
