@@ -7,6 +7,10 @@ namespace saviour::simulator {
 
 namespace {
 
+// Bits of a coverage cell (covered_).
+constexpr uint8_t kExplored = 1;
+constexpr uint8_t kSearched = 2;
+
 // A generator seeded from (seed, stream, robot), so each robot's noise is independent of how
 // many robots there are and of the order they are stepped in.
 std::mt19937_64 Stream(uint64_t seed, uint32_t stream, uint32_t robot) {
@@ -48,6 +52,9 @@ Status Validate(const SimulationOptions& o) {
   }
   if (!(o.coverage_cell_m > 0)) {
     return Status::Error("coverage_cell_m must be > 0");
+  }
+  if (!(o.search_range_m > 0 && std::isfinite(o.search_range_m))) {
+    return Status::Error("search_range_m must be a finite number > 0");
   }
   for (double rate : {o.camera.image_rate_hz, o.camera.compressed_rate_hz}) {
     if (rate > 1 / o.step_s) {
@@ -246,8 +253,11 @@ void Simulation::MarkExplored(const Robot& robot) {
   const double cell = options_.coverage_cell_m;
   const Pose2& pose = robot.drive.pose;
   for (int i = 0; i < laser.beams; i += stride) {
-    const double angle = pose.yaw_rad + laser_.angle_min_rad() + i * laser_.angle_increment_rad();
+    const double bearing = laser_.angle_min_rad() + i * laser_.angle_increment_rad();
+    const double angle = pose.yaw_rad + bearing;
     const Vec2 direction(std::cos(angle), std::sin(angle));
+    // The camera looks along the robot's heading (camera.h).
+    const bool in_view = std::abs(bearing) <= options_.camera.horizontal_fov_rad / 2;
     // Short of the return by 5 noise deviations: a noisy return lies up to a few cm behind the
     // surface, and a step there would mark the cell on its far side (the other room, outside).
     const double range = robot.ranges_m[i] - 5 * laser.range_noise_stddev_m;
@@ -259,9 +269,13 @@ void Simulation::MarkExplored(const Robot& robot) {
         break;
       }
       uint8_t& c = covered_[static_cast<size_t>(y) * coverage_width_ + x];
-      if (!c) {
-        c = 1;
+      if (!(c & kExplored)) {
+        c |= kExplored;
         ++covered_cells_;
+      }
+      if (in_view && t <= options_.search_range_m && !(c & kSearched)) {
+        c |= kSearched;
+        ++searched_cells_;
       }
     }
   }
@@ -269,6 +283,10 @@ void Simulation::MarkExplored(const Robot& robot) {
 
 double Simulation::explored_area_m2() const {
   return covered_cells_ * options_.coverage_cell_m * options_.coverage_cell_m;
+}
+
+double Simulation::searched_area_m2() const {
+  return searched_cells_ * options_.coverage_cell_m * options_.coverage_cell_m;
 }
 
 }  // namespace saviour::simulator

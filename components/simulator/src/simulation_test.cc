@@ -165,6 +165,29 @@ TEST(SimulationTest, ExploredAreaGrowsAndIsBoundedByTheRoom) {
   EXPECT_LT(sim->explored_area_m2(), 10 * 8 + 10);
 }
 
+TEST(SimulationTest, SearchedAreaIsTheCameraViewWithinReachAndGrowsAsTheRobotTurns) {
+  SimulationOptions options;
+  options.robots = 1;
+  auto sim = Simulation::Create(Room(), options).value();
+  for (int i = 0; i < 10; ++i) {
+    sim->Step(nullptr);  // one scan, facing +x towards the wall at x = 5, 3 m away
+  }
+  // A 60 degree sector cut by that wall: between the 3 m and 3.5 m sectors, 4.7 and 6.4 m^2,
+  // give or take the 0.5 m cells on its rim.
+  EXPECT_GT(sim->searched_area_m2(), 3.0);
+  EXPECT_LT(sim->searched_area_m2(), 9.0);
+  EXPECT_LT(sim->searched_area_m2(), sim->explored_area_m2() / 2);
+  for (int i = 0; i < 1000; ++i) {
+    sim->SetCommand(0, {0.0, 1.0});
+    sim->Step(nullptr);
+  }
+  // A full turn: the disc of 3.5 m, about 38 m^2, less what walls hide.
+  EXPECT_GT(sim->searched_area_m2(), 25.0);
+  EXPECT_LE(sim->searched_area_m2(), sim->explored_area_m2());
+  options.search_range_m = std::nan("");
+  EXPECT_FALSE(Simulation::Create(Room(), options).ok());
+}
+
 TEST(SimulationTest, VictimReportsWithinTheScoringRadiusFindTheNearestVictim) {
   World world = Room();
   world.victims = {{"a", {7, 2}, 0, Posture::kLying, 0}, {"b", {7, 3}, 0, Posture::kSitting, 0}};

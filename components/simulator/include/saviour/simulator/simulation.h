@@ -44,6 +44,9 @@ struct SimulationOptions {
   bool radio_enabled = true;
   bool camera_enabled = true;
   double coverage_cell_m = 0.5;  // resolution of the explored-area estimate
+  // Searched area: explored cells that were also inside the camera's horizontal view within
+  // this range (the victim detector's reach), i.e. where a victim would have been seen.
+  double search_range_m = 3.5;
 };
 
 // Receives what a step produces. Callbacks run inside Simulation::Step(); references are valid
@@ -106,6 +109,7 @@ class Simulation {
   const SimulationOptions& options() const { return options_; }
   // Floor area (m^2) some robot's laser has swept so far.
   double explored_area_m2() const;
+  double searched_area_m2() const;  // see SimulationOptions::search_range_m
 
  private:
   struct Robot {
@@ -148,6 +152,7 @@ class Simulation {
   int coverage_width_ = 0, coverage_height_ = 0;
   std::vector<uint8_t> covered_;
   int64_t covered_cells_ = 0;
+  int64_t searched_cells_ = 0;
 };
 
 }  // namespace saviour::simulator
