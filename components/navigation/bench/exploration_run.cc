@@ -226,6 +226,7 @@ Result<ExplorationResult> RunExploration(simulator::World world,
       ExplorationSample sample;
       sample.time_s = due[next];
       sample.explored_m2 = sim.explored_area_m2();
+      sample.searched_m2 = sim.searched_area_m2();
       for (int k = 0; k < sim.robot_count(); ++k) {
         sample.collisions += static_cast<int>(sim.truth(k).collisions);
       }

@@ -43,8 +43,9 @@ struct ExplorationOptions {
 
 struct ExplorationSample {
   double time_s = 0;
-  double explored_m2 = 0;
-  int collisions = 0;  // summed over robots, so far
+  double explored_m2 = 0;  // swept by a laser beam (Simulation::explored_area_m2)
+  double searched_m2 = 0;  // also in a camera's view within reach (searched_area_m2)
+  int collisions = 0;      // summed over robots, so far
 };
 
 struct ExplorationResult {

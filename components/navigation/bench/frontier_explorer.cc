@@ -117,24 +117,8 @@ FrontierCommand FrontierExplorer::Update(const Pose2& pose, double angle_min,
     points.emplace_back(range * std::cos(angle), range * std::sin(angle));
   }
   // As move_base's local planner checks its costmap, not only the latest scan: occupied cells
-  // close by count too (a zero-thickness wall seen edge-on gives the laser no return).
-  int rx, ry;
-  if (grid_.CellOf(pose.position, &rx, &ry)) {
-    const int reach = static_cast<int>(std::ceil(options_.memory_radius_m / options_.grid.cell_m));
-    const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
-    for (int y = ry - reach; y <= ry + reach; ++y) {
-      for (int x = rx - reach; x <= rx + reach; ++x) {
-        if (!grid_.Inside(x, y) || !grid_.Occupied(grid_.Index(x, y))) continue;
-        // The cell's point nearest to the robot: the wall is somewhere in the cell.
-        const Vec2 centre = grid_.Centre(grid_.Index(x, y));
-        const double half = options_.grid.cell_m / 2;
-        const Vec2 closest(std::clamp(pose.position.x(), centre.x() - half, centre.x() + half),
-                           std::clamp(pose.position.y(), centre.y() - half, centre.y() + half));
-        const Vec2 d = closest - pose.position;
-        points.emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
-      }
-    }
-  }
+  // close by count too.
+  grid_.AppendOccupiedNear(pose, options_.memory_radius_m, &points);
   command.linear_mps = LimitSpeed(linear, command.angular_rps, points, options_.safety);
   command.safety_limited = command.linear_mps < linear - 1e-9;
   return command;

@@ -76,6 +76,9 @@ bool ApplyParameter(const std::string& assignment, ExplorationOptions* options,
       {"exploration.lookahead_m", &n.exploration.lookahead_m},
       {"exploration.progress_timeout_s", &n.exploration.progress_timeout_s},
       {"exploration.path_repulsion_max", &n.exploration.path_repulsion_max},
+      {"exploration.teammate_margin_m", &n.exploration.teammate_margin_m},
+      {"safety_memory_m", &n.safety_memory_m},
+      {"exploration.turn_cost_m_per_rad", &n.exploration.turn_cost_m_per_rad},
       {"max_speed_mps", &n.max_speed_mps},
       {"turn_gain", &n.turn_gain},
       {"force_for_full_speed", &n.force_for_full_speed},
@@ -179,7 +182,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     csv << "world,pose,robots,explorer,free_m2,time_s,explored_m2,explored_pct,collisions,"
-           "max_pose_error_m,wall_s\n";
+           "max_pose_error_m,wall_s,searched_m2,searched_pct\n";
   }
   std::printf("pose: %s, seed %llu, %.1f simulated minutes\n",
               pose == "truth" ? "ground truth" : "SLAM per robot",
@@ -187,7 +190,7 @@ int main(int argc, char** argv) {
   std::printf("%-20s %2s %-8s %7s", "world", "n", "explorer", "free");
   for (double t : base.sample_times_s)
     std::printf(" %14s", (std::to_string(t / 60.0).substr(0, 4) + " min").c_str());
-  std::printf(" %5s %7s %7s\n", "coll", "poseerr", "wall_s");
+  std::printf(" %9s %5s %7s %7s\n", "searched", "coll", "poseerr", "wall_s");
   for (const std::string& name : Split(worlds)) {
     const std::string path =
         name.find(".yaml") != std::string::npos ? name : world_dir + "/" + name + ".yaml";
@@ -218,10 +221,13 @@ int main(int argc, char** argv) {
             csv << world.value().name << "," << pose << "," << n << "," << explorer_name << ","
                 << r.free_area_m2 << "," << sample.time_s << "," << sample.explored_m2 << ","
                 << 100.0 * sample.explored_m2 / r.free_area_m2 << "," << sample.collisions << ","
-                << r.max_pose_error_m << "," << r.wall_s << "\n";
+                << r.max_pose_error_m << "," << r.wall_s << "," << sample.searched_m2 << ","
+                << 100.0 * sample.searched_m2 / r.free_area_m2 << "\n";
           }
         }
-        std::printf(" %5d %7.2f %7.1f\n", r.collisions, r.max_pose_error_m, r.wall_s);
+        const double searched = r.samples.empty() ? 0 : r.samples.back().searched_m2;
+        std::printf("  %7.0f%% %5d %7.2f %7.1f\n", 100.0 * searched / r.free_area_m2, r.collisions,
+                    r.max_pose_error_m, r.wall_s);
         if (options.goal)
           std::printf("    goal reached after %.1f s (-1: not)\n", r.goal_reached_s);
         for (const std::string& event : r.collision_events)

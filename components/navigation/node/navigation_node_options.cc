@@ -70,6 +70,9 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("exploration.lookahead_m", &o.exploration.lookahead_m);
   b.Bind("exploration.progress_timeout_s", &o.exploration.progress_timeout_s);
   b.Bind("exploration.path_repulsion_max", &o.exploration.path_repulsion_max);
+  b.Bind("exploration.teammate_margin_m", &o.exploration.teammate_margin_m);
+  b.Bind("safety_memory_m", &o.safety_memory_m);
+  b.Bind("exploration.turn_cost_m_per_rad", &o.exploration.turn_cost_m_per_rad);
   if (Status s = b.Apply(parameters, "navigation"); !s.ok()) return s;
   if (o.max_speed_mps <= 0 || o.repeller_period_s <= 0 || o.obstacle_sectors < 4 ||
       o.field.walls.influence_m <= 0 || o.coverage.cell_m <= 0 || !(o.blocked_step_rad > 0)) {

@@ -193,6 +193,10 @@ NavigationOutput Navigator::Update(double time_s) {
     return output;
   }
   const Vec2& here = pose_->position;
+  safety_points_ = scan_points_;
+  if (grid_ && options_.safety_memory_m > 0) {
+    grid_->AppendOccupiedNear(*pose_, options_.safety_memory_m, &safety_points_);
+  }
   // Rule 5: close enough to a victim, stop and stay.
   if (mode_ == Mode::kExplore) {
     for (const auto& [id, victim] : victims_) {
@@ -239,7 +243,7 @@ NavigationOutput Navigator::Update(double time_s) {
     case Mode::kTeleop: {
       if (time_s - teleop_time_ <= options_.teleop_timeout_s) {
         output.linear_mps =
-            LimitSpeed(teleop_linear_, teleop_angular_, scan_points_, options_.safety);
+            LimitSpeed(teleop_linear_, teleop_angular_, safety_points_, options_.safety);
         output.safety_limited = output.linear_mps != teleop_linear_;
         output.angular_rps = teleop_angular_;
       }
@@ -273,9 +277,33 @@ std::optional<Vec2> Navigator::PlannedExploration(double time_s) {
       }
       return true;
     };
+    constexpr double kNotATarget = std::numeric_limits<double>::infinity();
+    // A target off the robot's heading costs the turn to it: without that the nearest cell
+    // flips from one side to the other as the camera clears them, and the robot zigzags.
+    auto turn_cost = [&](const Vec2& centre) {
+      const Vec2 d = centre - here;
+      return plan.turn_cost_m_per_rad * std::abs(WrapAngle(std::atan2(d.y(), d.x()) - pose_->yaw));
+    };
+    auto any = [&](int cell) {
+      return wanted(cell) ? turn_cost(grid_->Centre(cell)) : kNotATarget;
+    };
+    auto mine = [&](int cell) {
+      if (!wanted(cell)) return kNotATarget;
+      const Vec2 centre = grid_->Centre(cell);
+      const double own = (centre - here).norm() - plan.teammate_margin_m;
+      for (const auto& [id, teammate] : teammates_) {
+        const auto& [position, stopped_at_victim] = teammate;
+        if (!stopped_at_victim && (centre - position).norm() < own) return kNotATarget;
+      }
+      return turn_cost(centre);
+    };
     double length = 0;
-    const int target = PlanToNearest(*grid_, here, wanted, plan.near_cost, &planner_scratch_,
-                                     &explore_path_, &length);
+    int target = PlanToCheapest(*grid_, here, mine, plan.near_cost, &planner_scratch_,
+                                &explore_path_, &length);
+    if (target < 0 && !teammates_.empty()) {
+      target = PlanToCheapest(*grid_, here, any, plan.near_cost, &planner_scratch_, &explore_path_,
+                              &length);
+    }
     if (target < 0) {
       explore_target_.reset();
       explore_path_.clear();
@@ -348,7 +376,7 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
     linear = options_.max_speed_mps * alignment * alignment *
              std::min(1.0, total.norm() / options_.force_for_full_speed);
   }
-  output.linear_mps = LimitSpeed(linear, angular, scan_points_, options_.safety);
+  output.linear_mps = LimitSpeed(linear, angular, safety_points_, options_.safety);
   output.safety_limited = output.linear_mps < linear - 1e-9;
   if (output.safety_limited && options_.blocked_steering &&
       output.linear_mps < options_.blocked_fraction * linear) {
@@ -357,14 +385,14 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
     // Steer to the nearest heading, either side of the field's, that is free to drive.
     const double error = WrapAngle(std::atan2(total.y(), total.x()) - pose_->yaw);
     const double speed = std::max(linear, 0.2);
-    std::vector<Vec2> rotated(scan_points_.size());
+    std::vector<Vec2> rotated(safety_points_.size());
     for (int k = 1; k * options_.blocked_step_rad <= M_PI / 2 + 1e-9; ++k) {
       bool found = false;
       for (double sign : {1.0, -1.0}) {
         const double heading = WrapAngle(error + sign * k * options_.blocked_step_rad);
         const double c = std::cos(heading), s = std::sin(heading);
-        for (size_t i = 0; i < scan_points_.size(); ++i) {
-          const Vec2& p = scan_points_[i];
+        for (size_t i = 0; i < safety_points_.size(); ++i) {
+          const Vec2& p = safety_points_[i];
           rotated[i] = Vec2(c * p.x() + s * p.y(), -s * p.x() + c * p.y());
         }
         if (LimitSpeed(speed, 0, rotated, options_.safety) >= 0.5 * speed) {
@@ -372,7 +400,7 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
                                options_.max_turn_rps);
           const double alignment = std::max(0.0, std::cos(heading));
           output.linear_mps =
-              LimitSpeed(speed * alignment * alignment, angular, scan_points_, options_.safety);
+              LimitSpeed(speed * alignment * alignment, angular, safety_points_, options_.safety);
           found = true;
           break;
         }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 namespace saviour::navigation {
@@ -186,12 +187,45 @@ TEST(NavigatorTest, ExploresTowardsUnclearedSpaceAndAvoidsAWallAhead) {
   NavigationOutput out = navigator.Update(0);
   EXPECT_GT(out.forces.uncleared.norm(), 0);
   // A wall across the way 0.5 m ahead: the wall force pushes back and the safety layer
-  // allows no more than a crawl.
+  // allows no more than it can brake in before the 0.38 m clearance (0.36 m/s).
   navigator.SetWalls({{Vec2(0.5, -3), Vec2(0.5, 3)}});
   Scan(&navigator, 0.5);
   out = navigator.Update(0.1);
   EXPECT_LT(out.forces.walls.x(), 0);
-  EXPECT_LT(out.linear_mps, 0.1);
+  EXPECT_LT(out.linear_mps, 0.37);
+}
+
+// Open floor scanned once from the origin facing +x; the camera has cleared its 60 degrees
+// ahead within 3.5 m. The robot then stands at (2.5, 0), inside that wedge, facing +y (left):
+// the nearest uncleared cells, past the wedge's 3.5 m rim, are to its right (+x); the next
+// nearest, past the wedge's side, ahead (+y). Returns force 4.
+Vec2 ExplorationPull(double turn_cost_m_per_rad, double teammate_margin_m,
+                     const std::optional<Vec2>& teammate) {
+  NavigatorOptions options = Options(Mode::kExplore);
+  options.exploration.turn_cost_m_per_rad = turn_cost_m_per_rad;
+  options.exploration.teammate_margin_m = teammate_margin_m;
+  Navigator navigator(options);
+  navigator.SetPose(Pose2{Vec2(0, 0), 0}, 0);
+  Scan(&navigator, 20);
+  if (teammate) navigator.SetTeammate("robot2", *teammate, false);
+  navigator.SetPose(Pose2{Vec2(2.5, 0), M_PI / 2}, 0.1);
+  return navigator.Update(0.1).forces.uncleared;
+}
+
+TEST(NavigatorTest, ExplorationPrefersTargetsAheadByTheirTurnCost) {
+  const Vec2 nearest = ExplorationPull(0, 1e12, std::nullopt);
+  EXPECT_GT(nearest.x(), std::abs(nearest.y())) << nearest.transpose();  // to the right
+  const Vec2 ahead = ExplorationPull(1, 1e12, std::nullopt);
+  EXPECT_GT(ahead.y(), std::abs(ahead.x())) << ahead.transpose();
+}
+
+TEST(NavigatorTest, ExplorationLeavesCellsATeammateIsNearerTo) {
+  // The teammate stands among the nearest cells: they are its; the robot goes ahead instead.
+  const Vec2 left_to_teammate = ExplorationPull(0, 0, Vec2(4.0, 0));
+  EXPECT_GT(left_to_teammate.y(), std::abs(left_to_teammate.x())) << left_to_teammate.transpose();
+  // Nearer by less than the margin: still the robot's own.
+  const Vec2 own = ExplorationPull(0, 1.0, Vec2(4.0, 0));
+  EXPECT_GT(own.x(), std::abs(own.y())) << own.transpose();
 }
 
 // Ranges of a 181-beam, 180-degree scan from `pose` against `walls` (no return beyond 20 m).

@@ -93,9 +93,38 @@ void OccupancyGrid::AddScan(const Pose2& pose, double angle_min, double angle_in
   }
 }
 
+void OccupancyGrid::AppendOccupiedNear(const Pose2& pose, double radius_m,
+                                       std::vector<Vec2>* points) const {
+  int rx, ry;
+  if (!CellOf(pose.position, &rx, &ry)) return;
+  const int reach = static_cast<int>(std::ceil(radius_m / opt_.cell_m));
+  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
+  const double half = opt_.cell_m / 2;
+  for (int y = ry - reach; y <= ry + reach; ++y) {
+    for (int x = rx - reach; x <= rx + reach; ++x) {
+      if (!Inside(x, y) || !Occupied(Index(x, y))) continue;
+      // The wall is somewhere in the cell: take the cell's point nearest to the robot.
+      const Vec2 centre = Centre(Index(x, y));
+      const Vec2 closest(std::clamp(pose.position.x(), centre.x() - half, centre.x() + half),
+                         std::clamp(pose.position.y(), centre.y() - half, centre.y() + half));
+      const Vec2 d = closest - pose.position;
+      points->emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+    }
+  }
+}
+
 int PlanToNearest(const OccupancyGrid& grid, const Vec2& start,
                   const std::function<bool(int index)>& is_target, double near_cost,
                   PlannerScratch* scratch, std::vector<Vec2>* path, double* path_length_m) {
+  return PlanToCheapest(
+      grid, start,
+      [&](int index) { return is_target(index) ? 0.0 : std::numeric_limits<double>::infinity(); },
+      near_cost, scratch, path, path_length_m);
+}
+
+int PlanToCheapest(const OccupancyGrid& grid, const Vec2& start,
+                   const std::function<double(int index)>& extra_cost_m, double near_cost,
+                   PlannerScratch* scratch, std::vector<Vec2>* path, double* path_length_m) {
   path->clear();
   int sx, sy;
   if (!grid.CellOf(start, &sx, &sy)) return -1;
@@ -118,14 +147,21 @@ int PlanToNearest(const OccupancyGrid& grid, const Vec2& start,
   cost[begin] = 0;
   scratch->touched.push_back(begin);
   open.push({0.0f, begin});
+  // Costs in the search are in cells; the extra is converted once per candidate.
+  const double cells_per_m = 1.0 / grid.options().cell_m;
   int target = -1;
+  double best = std::numeric_limits<double>::infinity();
   while (!open.empty()) {
     const auto [c, cell] = open.top();
     open.pop();
+    if (c >= best) break;  // every cell still open costs at least this much
     if (c > cost[cell]) continue;
-    if (cell != begin && is_target(cell)) {
-      target = cell;
-      break;
+    if (cell != begin) {
+      const double total = c + extra_cost_m(cell) * cells_per_m;
+      if (total < best) {
+        best = total;
+        target = cell;
+      }
     }
     const int x = cell % grid.width(), y = cell / grid.width();
     for (int dy = -1; dy <= 1; ++dy) {

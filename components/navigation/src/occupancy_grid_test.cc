@@ -119,6 +119,33 @@ TEST(PlanToNearestTest, NoTargetOrAStartOutsideTheGridGivesNone) {
             -1);
 }
 
+TEST(PlanToCheapestTest, AnExtraCostMakesAFartherTargetWinAndTheLengthIsThePathsAlone) {
+  OccupancyGrid grid(SmallGrid());
+  // Open floor all round: 360 beams of 20 m without a return.
+  for (int i = 0; i < 3; ++i) {
+    grid.AddScan(Pose2{}, -M_PI, M_PI / 180, std::vector<float>(360, 20.0f), 20.0);
+  }
+  const int behind = CellAt(grid, -1.05, 0.05), ahead = CellAt(grid, 2.05, 0.05);
+  PlannerScratch scratch;
+  std::vector<Vec2> path;
+  double length = 0;
+  auto targets = [&](double behind_extra_m) {
+    return [&, behind_extra_m](int cell) {
+      if (cell == behind) return behind_extra_m;
+      if (cell == ahead) return 0.0;
+      return std::numeric_limits<double>::infinity();
+    };
+  };
+  // Without an extra the nearer one (1 m behind) wins; 3 m extra on it, the one 2 m ahead.
+  EXPECT_EQ(PlanToCheapest(grid, Vec2(0, 0), targets(0.0), 3.0, &scratch, &path, &length), behind);
+  EXPECT_NEAR(length, 1.1, 0.11);
+  EXPECT_EQ(PlanToCheapest(grid, Vec2(0, 0), targets(3.0), 3.0, &scratch, &path, &length), ahead);
+  EXPECT_NEAR(length, 2.0, 0.11);
+  EXPECT_GT(path.back().x(), 1.9);
+  // 0.5 m extra is not enough to outweigh the extra 0.9 m of path.
+  EXPECT_EQ(PlanToCheapest(grid, Vec2(0, 0), targets(0.5), 3.0, &scratch, &path, &length), behind);
+}
+
 TEST(LookaheadPointTest, TheFirstPointFarEnoughAfterTheNearest) {
   const std::vector<Vec2> path = {Vec2(0, 0), Vec2(1, 0), Vec2(2, 0), Vec2(3, 0)};
   EXPECT_EQ(LookaheadPoint(path, Vec2(1.1, 0.1), 0.8), Vec2(2, 0));

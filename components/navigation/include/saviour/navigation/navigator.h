@@ -59,6 +59,12 @@ struct ExplorationPlanOptions {
   // repulsion (|F| 50 from each jamb of a 1.2 m door) holds the robot out of every door it
   // fits through. 0.4 measured best (docs/PERFORMANCE.md); infinite: the paper's field.
   double path_repulsion_max = 0.4;
+  // Teammates share the work: a cell that a moving teammate (heard over the radio) is
+  // closer to, straight-line, by more than this is left to it, unless nothing else is left
+  // (a Voronoi split of the frontier, as in multi-robot exploration). 1e12: off.
+  double teammate_margin_m = 1.0;
+  // Target choice: path length plus this much per radian the target lies off the heading.
+  double turn_cost_m_per_rad = 2.0;
 };
 
 struct NavigatorOptions {
@@ -93,6 +99,10 @@ struct NavigatorOptions {
   double turn_hysteresis_rad = 2.6;
   double blocked_fraction = 0.25;
   double blocked_step_rad = 0.17453292519943295;  // 10 degrees
+  // Occupied cells of the exploration grid this close (in x and y) join the live scan in the
+  // safety layer: a zero-thickness wall seen edge-on, a door jamb, gives the laser no return.
+  // 0: the live scan only.
+  double safety_memory_m = 1.2;
 };
 
 struct Victim {
@@ -149,7 +159,8 @@ class Navigator {
   Mode mode_before_stop_ = Mode::kIdle;       // what RESUME returns to
   Mode mode_before_escape_ = Mode::kExplore;  // what a finished escape returns to
   std::optional<Pose2> pose_;
-  std::vector<Vec2> scan_points_;  // robot frame, valid returns only
+  std::vector<Vec2> scan_points_;    // robot frame, valid returns only
+  std::vector<Vec2> safety_points_;  // what the safety layer sees: the scan and the grid nearby
   std::vector<std::pair<double, std::vector<Vec2>>> scan_memory_;  // (time, map-frame returns)
   double last_pose_time_ = 0;
   std::vector<Segment2> walls_;

@@ -42,6 +42,11 @@ class OccupancyGrid {
   bool Free(int index) const { return known_[index] && value_[index] <= 0; }
   bool Blocked(int index) const { return blocked_[index] > 0; }  // within inflation of occupied
   bool Near(int index) const { return near_[index] > 0; }
+  // Appends, in the frame of `pose` (x forward), the point nearest to the pose of every
+  // occupied cell within radius_m of it in x and y (a square): the remembered obstacles a safety
+  // check should see beside the live scan (a zero-thickness wall seen edge-on gives the laser no
+  // return).
+  void AppendOccupiedNear(const Pose2& pose, double radius_m, std::vector<Vec2>* points) const;
   const OccupancyGridOptions& options() const { return opt_; }
   int width() const { return opt_.width; }
   int height() const { return opt_.height; }
@@ -72,6 +77,13 @@ struct PlannerScratch {
 int PlanToNearest(const OccupancyGrid& grid, const Vec2& start,
                   const std::function<bool(int index)>& is_target, double near_cost,
                   PlannerScratch* scratch, std::vector<Vec2>* path, double* path_length_m);
+
+// The same search for the cell with the least path length plus `extra_cost_m(index)` (m, >= 0;
+// infinite: not a target), e.g. a cost for turning to a target behind. It stops as soon as no
+// farther cell can do better. `path_length_m` is the path's alone, without the extra.
+int PlanToCheapest(const OccupancyGrid& grid, const Vec2& start,
+                   const std::function<double(int index)>& extra_cost_m, double near_cost,
+                   PlannerScratch* scratch, std::vector<Vec2>* path, double* path_length_m);
 
 // Pure pursuit's target: the first path point at least `lookahead_m` from `position`, after
 // the path point nearest to it; the path's end if none is that far.
