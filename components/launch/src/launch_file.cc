@@ -194,7 +194,9 @@ class Loader {
 
   Status ReadDiscovery(const YAML::Node& node, const Scope& scope) {
     if (!node.IsMap()) return Error(node, scope, "'discovery' must be a mapping");
-    Status status = CheckKeys(node, scope, {"mode", "peers", "server", "port", "transport"});
+    Status status = CheckKeys(
+        node, scope,
+        {"mode", "peers", "server", "port", "transport", "shm_segment_mb", "shm_port_queue"});
     if (!status.ok()) return status;
     DiscoverySpec& discovery = description_.discovery;
     if (node["mode"]) {
@@ -234,6 +236,22 @@ class Loader {
         return Error(node["transport"], scope, "transport must be 'udp' or 'default'");
       }
       discovery.udp_only = transport.value() == "udp";
+    }
+    if (node["shm_segment_mb"]) {
+      Result<long long> mb = Integer(node["shm_segment_mb"], scope, "shm_segment_mb", 1, 4096);
+      if (!mb.ok()) return mb.status();
+      discovery.shm_segment_mb = static_cast<int>(mb.value());
+    }
+    if (node["shm_port_queue"]) {
+      Result<long long> queue =
+          Integer(node["shm_port_queue"], scope, "shm_port_queue", 16, 1 << 20);
+      if (!queue.ok()) return queue.status();
+      discovery.shm_port_queue = static_cast<int>(queue.value());
+    }
+    if (discovery.udp_only && (discovery.shm_segment_mb > 0 || discovery.shm_port_queue > 0)) {
+      return Error(node, scope,
+                   "shm_segment_mb and shm_port_queue size the shared-memory transport, which "
+                   "'transport: udp' leaves out");
     }
     if (discovery.mode == DiscoverySpec::Mode::kServer && discovery.server_host.empty()) {
       return Error(node, scope, "discovery mode 'server' needs 'server: HOST'");

@@ -306,6 +306,24 @@ TEST_F(LaunchFileTest, DiscoveryMistakes) {
   EXPECT_THAT(ErrorOf("hosts: {a: {address: 10.0.0.1}}\ndiscovery: {mode: server, server: a}\n"
                       "components: [{name: x, executable: /bin/true, dds: cyclonedds}]\n"),
               HasSubstr("cannot use the Fast DDS discovery server"));
+  EXPECT_THAT(ErrorOf("discovery: {transport: udp, shm_segment_mb: 256}\ncomponents: []\n"),
+              HasSubstr("which 'transport: udp' leaves out"));
+  EXPECT_THAT(ErrorOf("discovery: {shm_port_queue: 2}\ncomponents: []\n"),
+              HasSubstr("shm_port_queue"));
+  EXPECT_THAT(ErrorOf("discovery: {shm_segment_mb: lots}\ncomponents: []\n"),
+              HasSubstr("shm_segment_mb"));
+}
+
+TEST_F(LaunchFileTest, SharedMemorySizesAreRead) {
+  auto description = Load("record.yaml", R"yaml(
+discovery: {shm_segment_mb: 256, shm_port_queue: 32768}
+components:
+  - {name: a, executable: /bin/true}
+)yaml");
+  ASSERT_TRUE(description.ok()) << description.status().message();
+  EXPECT_EQ(description->discovery.shm_segment_mb, 256);
+  EXPECT_EQ(description->discovery.shm_port_queue, 32768);
+  EXPECT_FALSE(description->discovery.udp_only);
 }
 
 TEST_F(LaunchFileTest, IncludeErrorsSayWhereTheyWereIncluded) {

@@ -54,8 +54,17 @@ std::string FastDdsProfile(const LaunchDescription& description, const std::stri
     xml +=
         "    <transport_descriptor>\n"
         "      <transport_id>saviour_shm</transport_id>\n"
-        "      <type>SHM</type>\n"
-        "    </transport_descriptor>\n";
+        "      <type>SHM</type>\n";
+    if (discovery.shm_segment_mb > 0) {
+      xml += "      <segment_size>" +
+             std::to_string(static_cast<long long>(discovery.shm_segment_mb) << 20) +
+             "</segment_size>\n";
+    }
+    if (discovery.shm_port_queue > 0) {
+      xml += "      <port_queue_capacity>" + std::to_string(discovery.shm_port_queue) +
+             "</port_queue_capacity>\n";
+    }
+    xml += "    </transport_descriptor>\n";
   }
   xml +=
       "  </transport_descriptors>\n"
@@ -140,8 +149,9 @@ HostNetworkConfig MakeHostNetworkConfig(const LaunchDescription& description,
   const HostSpec* spec = host.empty() ? nullptr : FindHost(description, host);
   const std::string address = spec ? spec->address : "";
   // Multicast on one machine with shared memory: the vendors' defaults are right.
-  const bool defaults =
-      discovery.mode == DiscoverySpec::Mode::kMulticast && !discovery.udp_only && address.empty();
+  const bool defaults = discovery.mode == DiscoverySpec::Mode::kMulticast && !discovery.udp_only &&
+                        address.empty() && discovery.shm_segment_mb == 0 &&
+                        discovery.shm_port_queue == 0;
   if (defaults) return config;
   config.fastdds_profiles_xml = FastDdsProfile(description, address, /*as_client=*/true);
   config.cyclonedds_xml = CycloneConfig(description, address);

@@ -19,6 +19,21 @@ TEST(NetworkConfigTest, MulticastOnOneMachineKeepsVendorDefaults) {
   EXPECT_TRUE(config.cyclonedds_xml.empty());
 }
 
+TEST(NetworkConfigTest, SharedMemorySizesGoIntoTheFastDdsTransport) {
+  LaunchDescription description;
+  description.discovery.shm_segment_mb = 256;
+  description.discovery.shm_port_queue = 32768;
+  const HostNetworkConfig config = MakeHostNetworkConfig(description, "");
+  const std::string& xml = config.fastdds_profiles_xml;
+  EXPECT_NE(xml.find("<type>SHM</type>\n      <segment_size>268435456</segment_size>\n"
+                     "      <port_queue_capacity>32768</port_queue_capacity>"),
+            std::string::npos)
+      << xml;
+  EXPECT_NE(xml.find("<transport_id>saviour_shm</transport_id>\n      </userTransports>"),
+            std::string::npos);
+  EXPECT_EQ(xml.find("interfaceWhiteList"), std::string::npos);  // no host address given
+}
+
 TEST(NetworkConfigTest, StaticPeersListEveryHostForBothVendors) {
   LaunchDescription description = ThreeHosts();
   description.discovery.mode = DiscoverySpec::Mode::kStaticPeers;

@@ -66,6 +66,11 @@ struct DiscoverySpec {
   std::string server_host;         // kServer: the host running the discovery server
   int server_port = 11811;
   bool udp_only = false;  // no shared-memory transport (hosts that share a kernel)
+  // Fast DDS's shared-memory transport: each participant's segment (MB) and each port's queue
+  // (descriptors); 0 = Fast DDS's defaults (0.5 MB, 512). Heavy recording needs both bigger
+  // (docs/PERFORMANCE.md, recorder).
+  int shm_segment_mb = 0;
+  int shm_port_queue = 0;
 };
 
 // DDS Security for the whole launch (docs/SECURITY.md): every component authenticates as its
