@@ -248,7 +248,7 @@ class Loader {
       if (!queue.ok()) return queue.status();
       discovery.shm_port_queue = static_cast<int>(queue.value());
     }
-    if (discovery.udp_only && (discovery.shm_segment_mb > 0 || discovery.shm_port_queue > 0)) {
+    if (discovery.udp_only && discovery.SizesSharedMemory()) {
       return Error(node, scope,
                    "shm_segment_mb and shm_port_queue size the shared-memory transport, which "
                    "'transport: udp' leaves out");

@@ -150,8 +150,7 @@ HostNetworkConfig MakeHostNetworkConfig(const LaunchDescription& description,
   const std::string address = spec ? spec->address : "";
   // Multicast on one machine with shared memory: the vendors' defaults are right.
   const bool defaults = discovery.mode == DiscoverySpec::Mode::kMulticast && !discovery.udp_only &&
-                        address.empty() && discovery.shm_segment_mb == 0 &&
-                        discovery.shm_port_queue == 0;
+                        address.empty() && !discovery.SizesSharedMemory();
   if (defaults) return config;
   config.fastdds_profiles_xml = FastDdsProfile(description, address, /*as_client=*/true);
   config.cyclonedds_xml = CycloneConfig(description, address);

@@ -288,14 +288,15 @@ std::optional<Vec2> Navigator::PlannedExploration(double time_s) {
       return wanted(cell) ? turn_cost(grid_->Centre(cell)) : kNotATarget;
     };
     auto mine = [&](int cell) {
-      if (!wanted(cell)) return kNotATarget;
+      const double cost = any(cell);
+      if (cost == kNotATarget) return cost;
       const Vec2 centre = grid_->Centre(cell);
       const double own = (centre - here).norm() - plan.teammate_margin_m;
       for (const auto& [id, teammate] : teammates_) {
         const auto& [position, stopped_at_victim] = teammate;
         if (!stopped_at_victim && (centre - position).norm() < own) return kNotATarget;
       }
-      return turn_cost(centre);
+      return cost;
     };
     double length = 0;
     int target = PlanToCheapest(*grid_, here, mine, plan.near_cost, &planner_scratch_,

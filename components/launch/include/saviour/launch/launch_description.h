@@ -71,6 +71,7 @@ struct DiscoverySpec {
   // (docs/PERFORMANCE.md, recorder).
   int shm_segment_mb = 0;
   int shm_port_queue = 0;
+  bool SizesSharedMemory() const { return shm_segment_mb > 0 || shm_port_queue > 0; }
 };
 
 // DDS Security for the whole launch (docs/SECURITY.md): every component authenticates as its
