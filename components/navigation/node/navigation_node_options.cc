@@ -71,6 +71,9 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("exploration.progress_timeout_s", &o.exploration.progress_timeout_s);
   b.Bind("exploration.path_repulsion_max", &o.exploration.path_repulsion_max);
   b.Bind("exploration.teammate_margin_m", &o.exploration.teammate_margin_m);
+  b.Bind("exploration.interior_cost_m", &o.exploration.interior_cost_m);
+  b.Bind("exploration.frontier_radius_m", &o.exploration.frontier_radius_m);
+  b.Bind("exploration.frontier_unknown_fraction", &o.exploration.frontier_unknown_fraction);
   b.Bind("safety_memory_m", &o.safety_memory_m);
   b.Bind("exploration.turn_cost_m_per_rad", &o.exploration.turn_cost_m_per_rad);
   if (Status s = b.Apply(parameters, "navigation"); !s.ok()) return s;

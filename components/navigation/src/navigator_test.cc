@@ -198,12 +198,15 @@ TEST(NavigatorTest, ExploresTowardsUnclearedSpaceAndAvoidsAWallAhead) {
 // Open floor scanned once from the origin facing +x; the camera has cleared its 60 degrees
 // ahead within 3.5 m. The robot then stands at (2.5, 0), inside that wedge, facing +y (left):
 // the nearest uncleared cells, past the wedge's 3.5 m rim, are to its right (+x); the next
-// nearest, past the wedge's side, ahead (+y). Returns force 4.
+// nearest, past the wedge's side, ahead (+y). Both lie well inside the scanned half-disc,
+// whose back edge (x = 0, 2.5 m behind) borders unknown ground; the unknown cells between its
+// 1-degree beams beyond 5.7 m are no edge. Returns force 4.
 Vec2 ExplorationPull(double turn_cost_m_per_rad, double teammate_margin_m,
-                     const std::optional<Vec2>& teammate) {
+                     const std::optional<Vec2>& teammate, double interior_cost_m = 0) {
   NavigatorOptions options = Options(Mode::kExplore);
   options.exploration.turn_cost_m_per_rad = turn_cost_m_per_rad;
   options.exploration.teammate_margin_m = teammate_margin_m;
+  options.exploration.interior_cost_m = interior_cost_m;
   Navigator navigator(options);
   navigator.SetPose(Pose2{Vec2(0, 0), 0}, 0);
   Scan(&navigator, 20);
@@ -217,6 +220,17 @@ TEST(NavigatorTest, ExplorationPrefersTargetsAheadByTheirTurnCost) {
   EXPECT_GT(nearest.x(), std::abs(nearest.y())) << nearest.transpose();  // to the right
   const Vec2 ahead = ExplorationPull(1, 1e12, std::nullopt);
   EXPECT_GT(ahead.y(), std::abs(ahead.x())) << ahead.transpose();
+}
+
+TEST(NavigatorTest, ExplorationPrefersCellsAtTheMapsEdgeByTheInteriorCost) {
+  const Vec2 nearest = ExplorationPull(0, 1e12, std::nullopt, 0);
+  EXPECT_GT(nearest.x(), std::abs(nearest.y())) << nearest.transpose();
+  // The edge is 2.3 m away, the nearest inside cell about 1 m: 2 m more for being inside
+  // makes the edge win, 1 m does not.
+  const Vec2 edge = ExplorationPull(0, 1e12, std::nullopt, 2);
+  EXPECT_LT(edge.x(), -std::abs(edge.y())) << edge.transpose();
+  const Vec2 still_inside = ExplorationPull(0, 1e12, std::nullopt, 0.5);
+  EXPECT_GT(still_inside.x(), std::abs(still_inside.y())) << still_inside.transpose();
 }
 
 TEST(NavigatorTest, ExplorationLeavesCellsATeammateIsNearerTo) {

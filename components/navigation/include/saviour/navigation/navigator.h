@@ -65,6 +65,15 @@ struct ExplorationPlanOptions {
   double teammate_margin_m = 1.0;
   // Target choice: path length plus this much per radian the target lies off the heading.
   double turn_cost_m_per_rad = 2.0;
+  // And this much more for a cell inside the map: an uncleared cell at its edge clears it and
+  // shows new ground on the way, one inside clears only itself. 0: every uncleared cell alike.
+  double interior_cost_m = 6.0;
+  // A cell is at the edge when at least this fraction of the grid cells within
+  // frontier_radius_m (a square) is unknown: the unknown cells between diverging beams far
+  // from the scanner, or behind a wall the target keeps its inflation distance from, are
+  // fewer than that.
+  double frontier_radius_m = 0.5;
+  double frontier_unknown_fraction = 0.25;
 };
 
 struct NavigatorOptions {
