@@ -284,25 +284,13 @@ std::optional<Vec2> Navigator::PlannedExploration(double time_s) {
       const Vec2 d = centre - here;
       return plan.turn_cost_m_per_rad * std::abs(WrapAngle(std::atan2(d.y(), d.x()) - pose_->yaw));
     };
-    const int reach = static_cast<int>(std::ceil(plan.frontier_radius_m / plan.grid.cell_m));
-    const int unknown_needed = static_cast<int>(
-        std::ceil(plan.frontier_unknown_fraction * (2 * reach + 1) * (2 * reach + 1)));
-    auto at_frontier = [&](int cell) {
-      const int x = cell % grid_->width(), y = cell / grid_->width();
-      int unknown = 0;
-      for (int dy = -reach; dy <= reach; ++dy) {
-        for (int dx = -reach; dx <= reach; ++dx) {
-          if (!grid_->Inside(x + dx, y + dy) || !grid_->Known(grid_->Index(x + dx, y + dy))) {
-            if (++unknown >= unknown_needed) return true;
-          }
-        }
-      }
-      return false;
-    };
     auto any = [&](int cell) {
       if (!wanted(cell)) return kNotATarget;
       const double interior =
-          plan.interior_cost_m > 0 && !at_frontier(cell) ? plan.interior_cost_m : 0.0;
+          plan.interior_cost_m > 0 &&
+                  !grid_->UnknownNear(cell, plan.frontier_radius_m, plan.frontier_unknown_fraction)
+              ? plan.interior_cost_m
+              : 0.0;
       return turn_cost(grid_->Centre(cell)) + interior;
     };
     auto mine = [&](int cell) {

@@ -226,7 +226,7 @@ TEST(NavigatorTest, ExplorationPrefersCellsAtTheMapsEdgeByTheInteriorCost) {
   const Vec2 nearest = ExplorationPull(0, 1e12, std::nullopt, 0);
   EXPECT_GT(nearest.x(), std::abs(nearest.y())) << nearest.transpose();
   // The edge is 2.3 m away, the nearest inside cell about 1 m: 2 m more for being inside
-  // makes the edge win, 1 m does not.
+  // makes the edge win, 0.5 m does not.
   const Vec2 edge = ExplorationPull(0, 1e12, std::nullopt, 2);
   EXPECT_LT(edge.x(), -std::abs(edge.y())) << edge.transpose();
   const Vec2 still_inside = ExplorationPull(0, 1e12, std::nullopt, 0.5);

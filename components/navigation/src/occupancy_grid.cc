@@ -93,6 +93,19 @@ void OccupancyGrid::AddScan(const Pose2& pose, double angle_min, double angle_in
   }
 }
 
+bool OccupancyGrid::UnknownNear(int index, double radius_m, double fraction) const {
+  const int reach = static_cast<int>(std::ceil(radius_m / opt_.cell_m));
+  const int at_least = static_cast<int>(std::ceil(fraction * (2 * reach + 1) * (2 * reach + 1)));
+  const int cx = index % opt_.width, cy = index / opt_.width;
+  int unknown = 0;
+  for (int y = cy - reach; y <= cy + reach; ++y) {
+    for (int x = cx - reach; x <= cx + reach; ++x) {
+      if ((!Inside(x, y) || !Known(Index(x, y))) && ++unknown >= at_least) return true;
+    }
+  }
+  return false;
+}
+
 void OccupancyGrid::AppendOccupiedNear(const Pose2& pose, double radius_m,
                                        std::vector<Vec2>* points) const {
   int rx, ry;

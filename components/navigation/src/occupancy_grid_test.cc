@@ -70,6 +70,23 @@ TEST(OccupancyGridTest, BadInputIsIgnored) {
   for (int i = 0; i < grid.width() * grid.height(); ++i) ASSERT_FALSE(grid.Known(i));
 }
 
+TEST(OccupancyGridTest, UnknownNearCountsTheSquareAroundACellAndTheOutsideAsUnknown) {
+  OccupancyGridOptions options = SmallGrid();
+  options.origin = Vec2(0, 0);
+  options.width = 20;
+  options.height = 20;
+  OccupancyGrid grid(options);
+  // One beam along y = 0.55 leaves the row of cells at y index 5 known and free, x 0-9.
+  grid.AddScan(Pose2{Vec2(0.05, 0.55), 0}, 0.0, 1.0, {0.9f}, 5.0);
+  const int inside = grid.Index(5, 5), at_the_border = grid.Index(0, 5);
+  // 0.1 m around a known cell: 9 cells, 6 of them unknown (the rows above and below).
+  EXPECT_TRUE(grid.UnknownNear(inside, 0.1, 0.6));   // 6 needed
+  EXPECT_FALSE(grid.UnknownNear(inside, 0.1, 0.7));  // 7 needed
+  // At the grid's edge the three cells outside it count too: 7 of 9.
+  EXPECT_TRUE(grid.UnknownNear(at_the_border, 0.1, 0.75));
+  EXPECT_FALSE(grid.UnknownNear(at_the_border, 0.1, 0.8));
+}
+
 TEST(PlanToNearestTest, LeadsThroughAGapTheRobotFitsAndNotThroughOneItDoesNot) {
   for (const double gap : {1.2, 0.5}) {
     OccupancyGrid grid(SmallGrid());

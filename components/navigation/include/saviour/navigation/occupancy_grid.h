@@ -47,6 +47,9 @@ class OccupancyGrid {
   // check should see beside the live scan (a zero-thickness wall seen edge-on gives the laser no
   // return).
   void AppendOccupiedNear(const Pose2& pose, double radius_m, std::vector<Vec2>* points) const;
+  // Whether at least `fraction` of the cells within radius_m of cell `index` in x and y (a
+  // square) are unknown; cells outside the grid count as unknown. Stops counting once they are.
+  bool UnknownNear(int index, double radius_m, double fraction) const;
   const OccupancyGridOptions& options() const { return opt_; }
   int width() const { return opt_.width; }
   int height() const { return opt_.height; }
