@@ -80,11 +80,21 @@ Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& h,
     depth = DepthFromWidth(camera, box.width,
                            standing ? options.standing_width_m : options.sitting_width_m);
   } else {
-    // Lying on the floor: its height and where it touches the floor both tell the depth;
-    // a box cut by the image border only has the latter.
+    // Lying on the floor: its height and where it touches the floor both tell the depth, and
+    // must agree; a box cut by the image's bottom border only has the former.
     const double from_height = camera.fy * options.lying_height_m / box.height;
-    const auto from_floor = DepthFromFloorRow(camera, box.y + box.height);
-    depth = from_floor ? 0.5 * (from_height + *from_floor) : from_height;
+    const double bottom = box.y + box.height;
+    if (bottom >= camera.height - 1) {
+      depth = from_height;
+    } else {
+      const auto from_floor = DepthFromFloorRow(camera, bottom);
+      if (!from_floor) return Status::Error("localise: lying figure above the floor");
+      const double ratio = std::max(from_height, *from_floor) / std::min(from_height, *from_floor);
+      if (ratio > options.lying_depth_ratio) {
+        return Status::Error("localise: lying figure's height and floor contact disagree");
+      }
+      depth = 0.5 * (from_height + *from_floor);
+    }
   }
   const double u = box.x + box.width / 2 - 0.5;  // pixel-centre convention of CameraModel
   VictimFix fix;

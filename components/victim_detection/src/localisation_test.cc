@@ -80,6 +80,29 @@ TEST(LocalisationTest, ALyingVictimUsesItsHeightAndFloorContact) {
   EXPECT_NEAR(fix.value().robot.y, 0, 1e-6);
 }
 
+// What the lying detector fires on in a building: a stripe on a wall, whose floor contact (if
+// any) says one depth and its height another; and a near figure whose floor contact is below
+// the image, where only its height counts.
+TEST(LocalisationTest, ALyingFigureOffTheFloorIsRejectedAndOneCutByTheBottomIsKept) {
+  VictimHypothesis h;
+  h.pose = BodyPose::kLying;
+  // 0.4 m high at 3 m by its height, but its bottom row is the floor at 6 m.
+  const double height_px = kCamera.fy * 0.4 / 3.0, bottom = kCamera.cy + kCamera.fy * 0.8 / 6.0;
+  h.anchor_box = {100, bottom - height_px, 120, height_px};
+  auto fix = Localise(kCamera, h, {}, nullptr, {});
+  ASSERT_FALSE(fix.ok());
+  EXPECT_NE(fix.status().message().find("disagree"), std::string::npos);
+  // Ending above the horizon: not on the floor at all.
+  h.anchor_box = {100, kCamera.cy - 40, 120, 30};
+  EXPECT_FALSE(Localise(kCamera, h, {}, nullptr, {}).ok());
+  // 1.2 m ahead, 0.4 m high: its floor contact is below the image's bottom row.
+  const double near_px = kCamera.fy * 0.4 / 1.2;
+  h.anchor_box = {60, kCamera.height - near_px, 200, near_px};
+  fix = Localise(kCamera, h, {}, nullptr, {});
+  ASSERT_TRUE(fix.ok()) << fix.status().message();
+  EXPECT_NEAR(fix.value().depth_m, 1.2, 0.01);
+}
+
 TEST(LocalisationTest, AnEstimateFarBehindTheWallTheLaserSeesIsRejected) {
   ScanView scan;
   scan.angle_min_rad = -M_PI / 2;

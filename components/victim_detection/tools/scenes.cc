@@ -4,6 +4,7 @@
 #include <cmath>
 #include <random>
 
+#include "saviour/simulator/building_generator.h"
 #include "saviour/simulator/segment_index.h"
 
 namespace saviour::victims {
@@ -38,6 +39,13 @@ void AddBox(simulator::World* world, Vec2 centre, Vec2 size, SurfaceKind kind) {
   const Vec2 c[4] = {centre + Vec2(-h.x(), -h.y()), centre + Vec2(h.x(), -h.y()),
                      centre + Vec2(h.x(), h.y()), centre + Vec2(-h.x(), h.y())};
   for (int i = 0; i < 4; ++i) world->segments.push_back({{c[i], c[(i + 1) % 4]}, kind});
+}
+
+// A triangle of rubble of about `r` around `p`.
+void AddDebris(simulator::World* world, Vec2 p, double r) {
+  const Vec2 c[3] = {p + Vec2(-r, 0), p + Vec2(r * 0.3, r), p + Vec2(r, -r * 0.4)};
+  for (int i = 0; i < 3; ++i)
+    world->segments.push_back({{c[i], c[(i + 1) % 3]}, SurfaceKind::kDebris});
 }
 
 const uint8_t kSkin[3] = {255, 0, 255}, kNonSkin[3] = {0, 255, 0};
@@ -154,11 +162,7 @@ Scene SceneRenderer::Render(const SceneSpec& spec) const {
     if (kind < 0.4) {
       AddBox(&world, p, {uniform(0.4, 1.2), uniform(0.4, 1.0)}, SurfaceKind::kObstacle);
     } else if (kind < 0.8) {
-      const double r = uniform(0.2, 0.5);
-      world.segments.push_back({{p + Vec2(-r, 0), p + Vec2(r * 0.3, r)}, SurfaceKind::kDebris});
-      world.segments.push_back(
-          {{p + Vec2(r * 0.3, r), p + Vec2(r, -r * 0.4)}, SurfaceKind::kDebris});
-      world.segments.push_back({{p + Vec2(r, -r * 0.4), p + Vec2(-r, 0)}, SurfaceKind::kDebris});
+      AddDebris(&world, p, uniform(0.2, 0.5));
     } else {
       robots.push_back({p, 0.25});
     }
@@ -190,7 +194,6 @@ Scene SceneRenderer::Render(const SceneSpec& spec) const {
   scene.rgb = cv::Mat(image.height, image.width, CV_8UC3, image.rgb.data()).clone();
 
   // Laser scan of the same room (the laser does not see victims).
-  std::vector<float> ranges;
   simulator::Laser(laser_).Scan(index, scene.robot, robots, &rng, &scene.scan);
 
   // Truth: skin labels from a flat-lit render with the label texture; victim pixels from the
@@ -260,6 +263,88 @@ Scene SceneRenderer::Render(const SceneSpec& spec) const {
   scene.visible_fraction = possible > 0 ? static_cast<double>(visible) / possible : 0;
   scene.world = std::move(world);
   return scene;
+}
+
+std::vector<Scene> SceneRenderer::RenderBuildingViews(int count, uint64_t seed) const {
+  constexpr double kSide = 30;  // m, a few rooms on one or two corridors
+  constexpr int kViewsPerBuilding = 20;
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u01(0, 1);
+  auto uniform = [&](double a, double b) { return a + (b - a) * u01(rng); };
+  std::vector<Scene> views;
+  while (static_cast<int>(views.size()) < count) {
+    simulator::BuildingOptions building;
+    building.width_m = building.height_m = kSide;
+    building.corridor_spacing_m = 15;
+    building.seed = rng();
+    building.victims = 0;
+    building.robot_starts = 0;
+    simulator::World world = simulator::GenerateBuilding(building);
+    const simulator::SegmentIndex walls(world.segments);
+    // Clutter where it leaves a way round, and closed doors flush on both faces of some walls.
+    const size_t wall_count = world.segments.size();
+    for (int k = 0; k < 40; ++k) {
+      const Vec2 p(uniform(1, kSide - 1), uniform(1, kSide - 1));
+      if (walls.Clearance(p, 2) < 1.2) continue;
+      if (u01(rng) < 0.5) {
+        AddBox(&world, p, {uniform(0.4, 1.2), uniform(0.4, 1.0)}, SurfaceKind::kObstacle);
+      } else {
+        AddDebris(&world, p, uniform(0.2, 0.5));
+      }
+    }
+    for (int k = 0; k < 12; ++k) {
+      const simulator::Segment wall =
+          world.segments[static_cast<size_t>(u01(rng) * wall_count) % wall_count].segment;
+      const Vec2 along = wall.b - wall.a;
+      const double length = along.norm();
+      if (length < 1.4) continue;
+      const Vec2 u = along / length, normal(-u.y(), u.x());
+      const Vec2 centre = wall.a + along * uniform(0.6 / length, 1 - 0.6 / length);
+      for (double side : {-0.02, 0.02}) {
+        const Vec2 c = centre + side * normal;
+        world.segments.push_back({{c - 0.45 * u, c + 0.45 * u}, SurfaceKind::kDoor});
+      }
+    }
+    const simulator::SegmentIndex index(world.segments);
+    for (int views_here = 0, attempt = 0;
+         views_here < kViewsPerBuilding && attempt < 50 * kViewsPerBuilding &&
+         static_cast<int>(views.size()) < count;
+         ++attempt) {
+      // Half the views from close to a wall, where a random heading often grazes it.
+      const Vec2 p(uniform(0.5, kSide - 0.5), uniform(0.5, kSide - 0.5));
+      const double clearance = index.Clearance(p, 3);
+      if (clearance < 0.45 || (views_here % 2 == 0 && clearance > 0.9)) continue;
+      Scene scene;
+      scene.spec.index = static_cast<int>(views.size());
+      scene.spec.victim = false;
+      scene.spec.building_view = true;
+      scene.spec.ambient = uniform(0.2, 0.5);
+      scene.spec.light_range_m = uniform(3, 9);
+      scene.spec.seed = rng();
+      scene.robot = {p.x(), p.y(), uniform(-M_PI, M_PI)};
+      // Up to two teammates in front, where they stand free.
+      std::vector<simulator::Circle> robots;
+      const int teammates = static_cast<int>(uniform(0, 3));
+      for (int k = 0; k < teammates; ++k) {
+        const double bearing = scene.robot.yaw_rad + uniform(-0.5, 0.5);
+        const Vec2 at = p + uniform(1.0, 4.0) * Vec2(std::cos(bearing), std::sin(bearing));
+        if (index.Clearance(at, 1) > 0.35) robots.push_back({at, 0.25});
+      }
+      simulator::CameraOptions options = camera_;
+      options.ambient = scene.spec.ambient;
+      options.light_range_m = scene.spec.light_range_m;
+      simulator::RgbImage image;
+      simulator::Camera(options, textures_).Render(world, index, scene.robot, &image, robots);
+      scene.rgb = cv::Mat(image.height, image.width, CV_8UC3, image.rgb.data()).clone();
+      scene.skin_labels = cv::Mat(image.height, image.width, CV_8UC1, cv::Scalar(0));
+      std::mt19937_64 noise(scene.spec.seed);
+      simulator::Laser(laser_).Scan(index, scene.robot, robots, &noise, &scene.scan);
+      views.push_back(std::move(scene));
+      ++views_here;
+    }
+  }
+  // The world is left out of the views: the evaluation needs it only for a victim's position.
+  return views;
 }
 
 }  // namespace saviour::victims

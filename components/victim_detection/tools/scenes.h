@@ -2,9 +2,10 @@
 // camera (saviour::simulator::Camera) so the detector sees exactly what the robots see: a room
 // of random size with doors, obstacles, debris and other robots, one victim (sitting, standing
 // or lying; at a chosen distance, bearing and yaw; sometimes partly hidden behind an obstacle)
-// or none, under varied lighting. Each scene comes with its truth: the victim's map position,
-// its head-and-shoulders (upright) or figure (lying) box, how much of it is visible, and
-// per-pixel skin labels. Deterministic for a seed. Thread-compatible.
+// or none, under varied lighting; or a view from anywhere in a generated building. Each scene
+// comes with its truth: the victim's map position, its head-and-shoulders (upright) or figure
+// (lying) box, how much of it is visible, and per-pixel skin labels. Deterministic for a seed.
+// Thread-compatible.
 #ifndef SAVIOUR_VICTIM_DETECTION_TOOLS_SCENES_H_
 #define SAVIOUR_VICTIM_DETECTION_TOOLS_SCENES_H_
 
@@ -28,7 +29,8 @@ struct SceneSpec {
   double yaw_offset_rad = 0;  // upright: facing the camera plus this; |.| > pi/2 is a back view
   bool occluded = false;      // an obstacle between camera and victim hides part of it
   double ambient = 0.35, light_range_m = 6;
-  uint64_t seed = 0;  // room layout
+  uint64_t seed = 0;           // room layout
+  bool building_view = false;  // a view without a victim from RenderBuildingViews
 };
 
 struct Scene {
@@ -52,6 +54,11 @@ class SceneRenderer {
  public:
   explicit SceneRenderer(std::vector<simulator::RgbaTexture> textures);
   Scene Render(const SceneSpec& spec) const;
+  // `count` views without a victim from random free poses in generated buildings with
+  // obstacles, debris, closed doors and teammates: walls at grazing angles, corners, doorways
+  // and boxes, which a robot sees far more often than a victim while it explores (and where
+  // a detector trained on room scenes alone made false reports). Same seed, same views.
+  std::vector<Scene> RenderBuildingViews(int count, uint64_t seed) const;
   const simulator::CameraOptions& camera() const { return camera_; }
   const simulator::LaserOptions& laser() const { return laser_; }
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "saviour/victim_detection/localisation.h"
 #include "saviour/victim_detection/victim_detector.h"
 #include "textures.h"
@@ -85,6 +87,32 @@ TEST_F(ScenesTest, EmptyRoomsHaveNoVictim) {
     auto result = detector_->Detect(scene.rgb);
     ASSERT_TRUE(result.ok());
     EXPECT_TRUE(result.value().victims.empty()) << "scene " << spec.index;
+  }
+}
+
+// Views from the building (after training with them, the detector stays silent on them too).
+TEST_F(ScenesTest, BuildingViewsAreVictimFreeViewsFromFreeSpaceAndReproducible) {
+  const CameraModel camera = CameraModel::FromHorizontalFov(320, 240, M_PI / 3, 0.8, 0.2);
+  const auto views = renderer_->RenderBuildingViews(12, 5);
+  ASSERT_EQ(views.size(), 12u);
+  const auto again = renderer_->RenderBuildingViews(12, 5);
+  for (size_t i = 0; i < views.size(); ++i) {
+    const Scene& v = views[i];
+    EXPECT_TRUE(v.spec.building_view);
+    EXPECT_FALSE(v.spec.victim);
+    EXPECT_EQ(v.rgb.size(), cv::Size(320, 240));
+    EXPECT_EQ(cv::countNonZero(v.skin_labels), 0);
+    ASSERT_EQ(v.scan.size(), static_cast<size_t>(renderer_->laser().beams));
+    // The robot stands free: no beam ends inside its own footprint.
+    EXPECT_GT(*std::min_element(v.scan.begin(), v.scan.end()), 0.2f) << "view " << i;
+    EXPECT_EQ(cv::countNonZero(v.rgb.reshape(1) != again[i].rgb.reshape(1)), 0);
+    // As the node does it: every hypothesis localised against the view's own laser scan.
+    auto result = detector_->Detect(v.rgb);
+    ASSERT_TRUE(result.ok());
+    const ScanView scan = ToScanView(v.scan, renderer_->laser());
+    for (const auto& h : result.value().victims) {
+      EXPECT_FALSE(Localise(camera, h, {}, &scan, {}).ok()) << "view " << i << ": " << h.Summary();
+    }
   }
 }
 

@@ -37,17 +37,6 @@ double Percentile(std::vector<double> v, double p) {
   return v[std::min(v.size() - 1, static_cast<size_t>(p * (v.size() - 1) + 0.5))];
 }
 
-ScanView ToScanView(const std::vector<float>& ranges, const simulator::LaserOptions& laser) {
-  ScanView scan;
-  scan.angle_min_rad = -laser.fov_rad / 2;
-  scan.angle_increment_rad = laser.fov_rad / (laser.beams - 1);
-  scan.range_min_m = laser.range_min_m;
-  scan.range_max_m = laser.range_max_m;
-  scan.mount_forward_m = laser.mount_forward_m;
-  scan.ranges_m = ranges;
-  return scan;
-}
-
 struct Samples {
   std::vector<cv::Mat> positives, negatives;
 };
@@ -168,6 +157,17 @@ Status TrainOne(const char* name, const std::vector<Scene>& scenes,
 
 }  // namespace
 
+ScanView ToScanView(const std::vector<float>& ranges, const simulator::LaserOptions& laser) {
+  ScanView scan;
+  scan.angle_min_rad = -laser.fov_rad / 2;
+  scan.angle_increment_rad = laser.fov_rad / (laser.beams - 1);
+  scan.range_min_m = laser.range_min_m;
+  scan.range_max_m = laser.range_max_m;
+  scan.mount_forward_m = laser.mount_forward_m;
+  scan.ranges_m = ranges;
+  return scan;
+}
+
 Status TrainModels(const std::vector<Scene>& scenes, const TrainOptions& options,
                    const std::string& out_dir) {
   std::error_code ec;
@@ -237,7 +237,11 @@ std::vector<EvalRow> Evaluate(const std::string& name, VictimDetector* detector,
         ++row.detectable;
         ++row.detectable_by_posture[posture];
       }
-      if (!s.spec.victim) ++row.empty_scenes;
+      if (s.spec.building_view) {
+        ++row.building_views;
+      } else if (!s.spec.victim) {
+        ++row.empty_scenes;
+      }
       bool matched = false;
       int detections = 0;
       for (const auto& h : victims) {
@@ -269,7 +273,11 @@ std::vector<EvalRow> Evaluate(const std::string& name, VictimDetector* detector,
         ++row.found;
         ++row.found_by_posture[posture];
       }
-      if (!s.spec.victim && detections > 0) ++row.empty_with_detection;
+      if (detections > 0 && s.spec.building_view) {
+        ++row.building_views_with_detection;
+      } else if (detections > 0 && !s.spec.victim) {
+        ++row.empty_with_detection;
+      }
     }
   }
   return rows;
@@ -278,8 +286,9 @@ std::vector<EvalRow> Evaluate(const std::string& name, VictimDetector* detector,
 void PrintEvalTable(const std::vector<EvalRow>& rows) {
   std::printf(
       "| detector | precision | recall | sitting | standing | lying | empty scenes with a "
-      "detection | loc. error mean / p90 (m) | ms per frame median / p90 |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|\n");
+      "detection | building views with a detection | loc. error mean / p90 (m) | ms per frame "
+      "median / p90 |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|\n");
   for (const auto& r : rows) {
     auto ratio = [](int a, int b) { return b > 0 ? static_cast<double>(a) / b : 0.0; };
     const double mean_error =
@@ -288,15 +297,15 @@ void PrintEvalTable(const std::vector<EvalRow>& rows) {
             : std::accumulate(r.errors_m.begin(), r.errors_m.end(), 0.0) / r.errors_m.size();
 
     std::printf(
-        "| %s | %.3f (%d/%d) | %.3f (%d/%d) | %.2f | %.2f | %.2f | %d/%d | %.2f / %.2f | %.1f / "
-        "%.1f |\n",
+        "| %s | %.3f (%d/%d) | %.3f (%d/%d) | %.2f | %.2f | %.2f | %d/%d | %d/%d | %.2f / %.2f | "
+        "%.1f / %.1f |\n",
         r.name.c_str(), ratio(r.true_positives, r.detections), r.true_positives, r.detections,
         ratio(r.found, r.detectable), r.found, r.detectable,
         ratio(r.found_by_posture[1], r.detectable_by_posture[1]),
         ratio(r.found_by_posture[2], r.detectable_by_posture[2]),
         ratio(r.found_by_posture[0], r.detectable_by_posture[0]), r.empty_with_detection,
-        r.empty_scenes, mean_error, Percentile(r.errors_m, 0.9), Percentile(r.frame_ms, 0.5),
-        Percentile(r.frame_ms, 0.9));
+        r.empty_scenes, r.building_views_with_detection, r.building_views, mean_error,
+        Percentile(r.errors_m, 0.9), Percentile(r.frame_ms, 0.5), Percentile(r.frame_ms, 0.9));
     if (std::getenv("SAVIOUR_EVAL_DEBUG")) {
       const double n = std::max<size_t>(1, r.frame_ms.size());
       std::printf(

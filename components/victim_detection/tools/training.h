@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "saviour/victim_detection/localisation.h"
 #include "saviour/victim_detection/victim_detector.h"
 #include "scenes.h"
 
@@ -14,11 +15,14 @@ namespace saviour::victims {
 
 struct TrainOptions {
   int negatives_per_scene = 12;
-  int hard_negative_cap = 4000;  // per round
-  int hard_negative_rounds = 2;
+  int hard_negative_cap = 12000;  // per round
+  int hard_negative_rounds = 5;
   double svm_c = 0.1;
   uint64_t seed = 1;
 };
+
+// A scene's laser ranges as the localisation reads them.
+ScanView ToScanView(const std::vector<float>& ranges, const simulator::LaserOptions& laser);
 
 // Learns the models and writes them to `out_dir` (ModelFiles names); prints progress.
 Status TrainModels(const std::vector<Scene>& scenes, const TrainOptions& options,
@@ -30,6 +34,7 @@ struct EvalRow {
   int detections = 0, true_positives = 0;
   int found_by_posture[3] = {0, 0, 0}, detectable_by_posture[3] = {0, 0, 0};
   int empty_scenes = 0, empty_with_detection = 0;
+  int building_views = 0, building_views_with_detection = 0;
   std::vector<double> errors_m;           // of true positives
   std::vector<double> range_errors_m[3];  // signed: estimated minus true range, by posture
   std::vector<double> frame_ms;

@@ -1,6 +1,6 @@
 // saviour-victims: victim detection from camera images (paper section 4).
 //
-//   saviour-victims dataset --out DIR [--count N --empty M --seed S]   rendered scenes + truth
+//   saviour-victims dataset --out DIR [--count N --empty M --building-views B --seed S]
 //   saviour-victims train --out components/victim_detection/models [--count N --seed S]
 //   saviour-victims eval --models DIR [--count N --seed S --max-distance M]
 //   saviour-victims detect --models DIR IMAGE...                        one image at a time
@@ -98,27 +98,37 @@ int main(int argc, char** argv) {
   std::string textures_dir = std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/textures";
   std::string haar_dir = SAVIOUR_HAARCASCADES_DIR;
   std::string models_dir = std::string(SAVIOUR_SOURCE_DIR) + "/components/victim_detection/models";
-  int count = 600, empty = 200;
-  uint64_t seed = 1;
-  double min_m = 1.0, max_m = 4.0;
+  // Each scene command has its own defaults: training and evaluation never share a seed.
+  struct SceneArgs {
+    int count, empty, building_views;
+    uint64_t seed;
+    double min_m = 1.0, max_m = 4.0;
+  };
+  SceneArgs dataset_args{300, 100, 200, 2}, train_args{900, 300, 800, 1},
+      eval_args{300, 100, 200, 2};
   std::string out_dir;
 
-  auto add_scene_options = [&](CLI::App* c, int default_count, int default_empty,
-                               uint64_t default_seed) {
-    count = default_count;
-    empty = default_empty;
-    seed = default_seed;
-    c->add_option("--count", count, "Scenes with a victim")->capture_default_str();
-    c->add_option("--empty", empty, "Scenes without a victim")->capture_default_str();
-    c->add_option("--seed", seed, "Random seed of the scenes")->capture_default_str();
-    c->add_option("--min-distance", min_m, "Nearest victim distance, m")->capture_default_str();
-    c->add_option("--max-distance", max_m, "Farthest victim distance, m")->capture_default_str();
+  auto add_scene_options = [&](CLI::App* c, SceneArgs* a) {
+    c->add_option("--count", a->count, "Scenes with a victim")->capture_default_str();
+    c->add_option("--empty", a->empty, "Scenes without a victim")->capture_default_str();
+    c->add_option("--building-views", a->building_views,
+                  "Views without a victim from anywhere in generated buildings")
+        ->capture_default_str();
+    c->add_option("--seed", a->seed, "Random seed of the scenes")->capture_default_str();
+    c->add_option("--min-distance", a->min_m, "Nearest victim distance, m")->capture_default_str();
+    c->add_option("--max-distance", a->max_m, "Farthest victim distance, m")->capture_default_str();
     c->add_option("--textures", textures_dir, "Folder of victim_*.png")->capture_default_str();
   };
   CLI::App* dataset = app.add_subcommand("dataset", "Write rendered scenes and their truth");
   dataset->add_option("--out", out_dir, "Folder to write")->required();
   CLI::App* train = app.add_subcommand("train", "Learn the skin model and HOG detectors");
   train->add_option("--out", out_dir, "Folder for the models")->required();
+  TrainOptions train_options;
+  train->add_option("--svm-c", train_options.svm_c, "SVM soft-margin cost")->capture_default_str();
+  train
+      ->add_option("--hard-negative-rounds", train_options.hard_negative_rounds,
+                   "Rounds of retraining with what the model finds away from victims")
+      ->capture_default_str();
   CLI::App* eval = app.add_subcommand("eval", "Precision, recall, localisation error, cost");
   eval->add_option("--models", models_dir, "Folder of the models")->capture_default_str();
   int threads = 1;
@@ -135,9 +145,9 @@ int main(int argc, char** argv) {
   eval->add_flag("--no-face-cascade", no_faces, "Our detector without the stock face cascade");
   eval->add_option("--threshold", threshold, "Trained-detector margin threshold")
       ->capture_default_str();
-  for (CLI::App* c : {dataset, train, eval}) {
-    const bool is_train = c == train;
-    add_scene_options(c, is_train ? 900 : 300, is_train ? 300 : 100, is_train ? 1 : 2);
+  for (auto [c, a] :
+       {std::pair{dataset, &dataset_args}, {train, &train_args}, {eval, &eval_args}}) {
+    add_scene_options(c, a);
     c->add_option("--haar-dir", haar_dir, "opencv-data Haar cascades")->capture_default_str();
   }
   std::vector<std::string> images;
@@ -161,8 +171,13 @@ int main(int argc, char** argv) {
   if (*node) return RunVictimNode(node->remaining());
 
   if (*dataset || *train || *eval) {
-    if (count < 0 || empty < 0 || !(min_m > 0 && max_m >= min_m)) {
-      std::cerr << "error: need --count, --empty >= 0 and 0 < --min-distance <= --max-distance\n";
+    const SceneArgs& a = *train ? train_args : *eval ? eval_args : dataset_args;
+    const int count = a.count, empty = a.empty, building_views = a.building_views;
+    const uint64_t seed = a.seed;
+    const double min_m = a.min_m, max_m = a.max_m;
+    if (count < 0 || empty < 0 || building_views < 0 || !(min_m > 0 && max_m >= min_m)) {
+      std::cerr << "error: need --count, --empty, --building-views >= 0 and 0 < --min-distance "
+                   "<= --max-distance\n";
       return 2;
     }
     auto textures = saviour::simulator::LoadVictimTextures(textures_dir);
@@ -172,12 +187,16 @@ int main(int argc, char** argv) {
     }
     SceneRenderer renderer(std::move(textures).value());
     std::vector<Scene> scenes = RenderScenes(renderer, count, empty, min_m, max_m, seed);
+    for (Scene& view : renderer.RenderBuildingViews(building_views, seed)) {
+      view.spec.index += count + empty;
+      scenes.push_back(std::move(view));
+    }
     if (*dataset) {
       std::filesystem::create_directories(out_dir);
       std::ofstream csv(out_dir + "/scenes.csv");
       csv << "index,image,skin_labels,victim,posture,distance_m,bearing_rad,yaw_offset_rad,"
              "occluded,ambient,light_range_m,victim_x,victim_y,box_x,box_y,box_w,box_h,"
-             "visible_fraction,in_view\n";
+             "visible_fraction,in_view,building_view\n";
       for (const Scene& s : scenes) {
         char name[32];
         std::snprintf(name, sizeof(name), "%05d", s.spec.index);
@@ -192,7 +211,7 @@ int main(int argc, char** argv) {
             << s.spec.bearing_rad << "," << s.spec.yaw_offset_rad << "," << s.spec.occluded << ","
             << s.spec.ambient << "," << s.spec.light_range_m << "," << vx << "," << vy << ","
             << s.anchor.x << "," << s.anchor.y << "," << s.anchor.width << "," << s.anchor.height
-            << "," << s.visible_fraction << "," << s.in_view << "\n";
+            << "," << s.visible_fraction << "," << s.in_view << "," << s.spec.building_view << "\n";
       }
       std::printf("wrote %zu scenes to %s (scenes.csv, NNNNN.png, NNNNN_skin.png)\n", scenes.size(),
                   out_dir.c_str());
@@ -200,9 +219,8 @@ int main(int argc, char** argv) {
     }
     if (*train) {
       cv::setNumThreads(1);
-      TrainOptions options;
-      options.seed = seed;
-      if (saviour::Status s = TrainModels(scenes, options, out_dir); !s.ok()) {
+      train_options.seed = seed;
+      if (saviour::Status s = TrainModels(scenes, train_options, out_dir); !s.ok()) {
         std::cerr << "error: " << s.message() << "\n";
         return 1;
       }
@@ -242,8 +260,8 @@ int main(int argc, char** argv) {
                    sweep.empty() ? std::vector<double>{options.upright_threshold} : sweep);
       rows.insert(rows.end(), result.begin(), result.end());
     }
-    std::printf("%d scenes with a victim at %.1f-%.1f m, %d empty, seed %llu\n", count, min_m,
-                max_m, empty, static_cast<unsigned long long>(seed));
+    std::printf("%d scenes with a victim at %.1f-%.1f m, %d empty, %d building views, seed %llu\n",
+                count, min_m, max_m, empty, building_views, static_cast<unsigned long long>(seed));
     PrintEvalTable(rows);
     return 0;
   }

@@ -50,7 +50,10 @@ struct LocalisationOptions {
   double standing_width_m = 0.55, standing_height_m = 1.70;
   double lying_length_m = 1.7;  // a lying victim's length ...
   double lying_height_m = 0.4;  // ... and height on its side
-  double max_range_m = 8.0;     // farther estimates are rejected
+  // A lying figure's two depths (from its height, from its floor contact) disagreeing by more
+  // than this ratio is not a figure on the floor: structure on a wall, a box's edge.
+  double lying_depth_ratio = 1.4;
+  double max_range_m = 8.0;  // farther estimates are rejected
   // An estimate more than this beyond the laser's range along its bearing is rejected. Not
   // less: the laser also hits low obstacles that hide only a victim's legs.
   double laser_margin_m = 1.0;
@@ -78,8 +81,9 @@ Point2 MapFromRobot(const Pose2D& map_from_robot, const Point2& robot);
 std::optional<double> LaserRangeAlong(const ScanView& scan, double bearing_rad);
 
 // Localises one hypothesis. Fails (with the reason) on a degenerate box, a box cut by the left
-// or right image border, a camera model without intrinsics, an estimate beyond max_range_m, or
-// one more than laser_margin_m behind the laser's range along its bearing.
+// or right image border, a camera model without intrinsics, a lying figure whose depths
+// disagree (or that ends above the horizon), an estimate beyond max_range_m, or one more than
+// laser_margin_m behind the laser's range along its bearing.
 Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& hypothesis,
                            const Pose2D& map_from_robot, const ScanView* scan,
                            const LocalisationOptions& options);
