@@ -16,7 +16,7 @@ namespace saviour::victims {
 struct TrainOptions {
   int negatives_per_scene = 12;
   int hard_negative_cap = 12000;  // per round
-  int hard_negative_rounds = 5;
+  int hard_negative_rounds = 8;
   double svm_c = 0.1;
   uint64_t seed = 1;
 };
