@@ -31,7 +31,7 @@ struct VictimNodeOptions {
   // so their range is too coarse; a moving robot sees the victim nearer soon.
   LocalisationOptions localisation = [] {
     LocalisationOptions o;
-    o.max_range_m = 3.2;
+    o.max_range_m = 2.8;
     return o;
   }();
   double horizontal_fov_rad = 1.0471975511965976;  // the simulator camera's
