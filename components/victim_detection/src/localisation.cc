@@ -73,27 +73,40 @@ Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& h,
   double depth;
   if (h.pose == BodyPose::kUpright) {
     // Take the head height that the box's top and the depth agree on, sitting or standing.
+    const double top_v = box.y - 0.5;  // the box's top edge in pixel-centre coordinates
     const double mean_width = 0.5 * (options.sitting_width_m + options.standing_width_m);
     const double rough = DepthFromWidth(camera, box.width, mean_width);
-    const double head_m = camera.height_m + (camera.cy - (box.y + 0.5)) * rough / camera.fy;
+    const double head_m = camera.height_m + (camera.cy - top_v) * rough / camera.fy;
     const bool standing = head_m > 0.5 * (options.sitting_height_m + options.standing_height_m);
-    depth = DepthFromWidth(camera, box.width,
-                           standing ? options.standing_width_m : options.sitting_width_m);
+    const double head_above_camera_m =
+        (standing ? options.standing_height_m : options.sitting_height_m) - camera.height_m;
+    const double head_rows = camera.cy - top_v;
+    if (box.y >= 1 && head_above_camera_m > 0 && head_rows > 1) {
+      // The head's height above the lens is the longer lever, and the box's width is the
+      // detector's window scaled, which fits a standing figure's head and shoulders loosely.
+      depth = camera.fy * head_above_camera_m / head_rows;
+    } else {
+      // The head is cut by the image's top border (or level with the lens): only the width.
+      depth = DepthFromWidth(camera, box.width,
+                             standing ? options.standing_width_m : options.sitting_width_m);
+    }
   } else {
     // Lying on the floor: its height and where it touches the floor both tell the depth, and
-    // must agree; a box cut by the image's bottom border only has the former.
+    // must agree. The floor contact is the one to keep (the detector's box fits the figure's
+    // bottom edge more tightly than its height); a box cut by the image's bottom border only
+    // has the height.
     const double from_height = camera.fy * options.lying_height_m / box.height;
-    const double bottom = box.y + box.height;
+    const double bottom = box.y + box.height;  // pixel-edge coordinates
     if (bottom >= camera.height - 1) {
       depth = from_height;
     } else {
-      const auto from_floor = DepthFromFloorRow(camera, bottom);
+      const auto from_floor = DepthFromFloorRow(camera, bottom - 0.5);
       if (!from_floor) return Status::Error("localise: lying figure above the floor");
       const double ratio = std::max(from_height, *from_floor) / std::min(from_height, *from_floor);
       if (ratio > options.lying_depth_ratio) {
         return Status::Error("localise: lying figure's height and floor contact disagree");
       }
-      depth = 0.5 * (from_height + *from_floor);
+      depth = *from_floor;
     }
   }
   const double u = box.x + box.width / 2 - 0.5;  // pixel-centre convention of CameraModel

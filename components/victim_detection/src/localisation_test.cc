@@ -18,7 +18,7 @@ VictimHypothesis UprightAt(double x, double y, bool standing = false) {
   const double top = kCamera.cy - kCamera.fy * (height - kCamera.height_m) / z;
   VictimHypothesis h;
   h.pose = BodyPose::kUpright;
-  h.anchor_box = {u - half + 0.5, top - 0.5, 2 * half, 1.6 * half};
+  h.anchor_box = {u - half + 0.5, top + 0.5, 2 * half, 1.6 * half};  // pixel-edge coordinates
   return h;
 }
 
@@ -55,6 +55,28 @@ TEST(LocalisationTest, AnUprightVictimIsPlacedWhereItWasDrawn) {
   }
 }
 
+// The trained detector's box has its window's shape: around a standing figure's head and
+// shoulders (taller than that shape) it comes out too wide, and its top row tells the depth.
+// With the head above the image only the width is left.
+TEST(LocalisationTest, AnUprightDepthComesFromTheHeadUnlessTheHeadIsCut) {
+  VictimHypothesis wide = UprightAt(3.5, 0.2, /*standing=*/true);
+  const double centre = wide.anchor_box.x + wide.anchor_box.width / 2;
+  wide.anchor_box.width *= 1.12;
+  wide.anchor_box.x = centre - wide.anchor_box.width / 2;
+  auto fix = Localise(kCamera, wide, {}, nullptr, {});
+  ASSERT_TRUE(fix.ok()) << fix.status().message();
+  EXPECT_NEAR(fix.value().depth_m, 3.3, 1e-6);
+  EXPECT_NEAR(fix.value().robot.y, 0.2, 0.02);
+
+  VictimHypothesis cut = UprightAt(1.6, 0.1, /*standing=*/true);
+  ASSERT_LT(cut.anchor_box.y, 0);  // the head is above the image
+  cut.anchor_box.height += cut.anchor_box.y;
+  cut.anchor_box.y = 0;
+  fix = Localise(kCamera, cut, {}, nullptr, {});
+  ASSERT_TRUE(fix.ok()) << fix.status().message();
+  EXPECT_NEAR(fix.value().depth_m, 1.4, 1e-6);
+}
+
 TEST(LocalisationTest, TheRobotPoseTakesTheFixIntoTheMapFrame) {
   const Pose2D pose{10, 5, M_PI / 2};  // facing +y
   auto fix = Localise(kCamera, UprightAt(3, 1), pose, nullptr, {});
@@ -65,7 +87,7 @@ TEST(LocalisationTest, TheRobotPoseTakesTheFixIntoTheMapFrame) {
   EXPECT_NEAR(fix.value().range_m, std::hypot(3, 1), 1e-6);
 }
 
-TEST(LocalisationTest, ALyingVictimUsesItsHeightAndFloorContact) {
+TEST(LocalisationTest, ALyingVictimIsPlacedByItsFloorContact) {
   // Lying 3 m ahead of the lens: 0.4 m high, its bottom on the floor.
   const double z = 3.0;
   VictimHypothesis h;
@@ -78,6 +100,12 @@ TEST(LocalisationTest, ALyingVictimUsesItsHeightAndFloorContact) {
   ASSERT_TRUE(fix.ok());
   EXPECT_NEAR(fix.value().depth_m, z, 0.02);
   EXPECT_NEAR(fix.value().robot.y, 0, 1e-6);
+  // A box fitted loosely (20 % too low, as the detector's often is) keeps its floor contact.
+  h.anchor_box.y += 0.2 * h.anchor_box.height;
+  h.anchor_box.height *= 0.8;
+  fix = Localise(kCamera, h, {}, nullptr, {});
+  ASSERT_TRUE(fix.ok());
+  EXPECT_NEAR(fix.value().depth_m, z, 0.02);
 }
 
 // What the lying detector fires on in a building: a stripe on a wall, whose floor contact (if
