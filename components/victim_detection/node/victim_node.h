@@ -27,8 +27,10 @@ struct VictimNodeOptions {
   std::vector<std::string> peers;  // other robots whose reports we fuse with
   DetectorOptions detector;
   TrackerOptions tracker;
-  // Farther detections are dropped: their boxes are near the trained window's smallest size,
-  // so their range is too coarse; a moving robot sees the victim nearer soon.
+  // Farther detections are dropped. Beyond about 3.7 m an upright victim is narrower than the
+  // trained window's smallest box, which then fits it loosely and places it too near: with a
+  // 4 m limit, the process test's sitting victim seen from 4-5 m was reported 0.8-1.5 m short.
+  // A moving robot sees the victim nearer soon.
   LocalisationOptions localisation = [] {
     LocalisationOptions o;
     o.max_range_m = 2.8;
