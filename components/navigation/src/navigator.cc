@@ -187,24 +187,6 @@ std::vector<Vec2> Navigator::ObstaclePoints() const {
 }
 
 NavigationOutput Navigator::Update(double time_s) {
-  NavigationOutput output = Decide(time_s);
-  // The base still moves at (at most) the last speed less what braking took off since: if
-  // that is faster than the new command, it coasts while it turns.
-  const double braked = options_.safety.deceleration_mps2 * std::max(0.0, time_s - commanded_time_);
-  const double coasting =
-      std::copysign(std::max(0.0, std::abs(commanded_linear_) - braked), commanded_linear_);
-  if (std::abs(coasting) > std::abs(output.linear_mps) + 1e-3) {
-    const double angular =
-        LimitTurnWhileBraking(coasting, output.angular_rps, safety_points_, options_.safety);
-    output.safety_limited = output.safety_limited || angular != output.angular_rps;
-    output.angular_rps = angular;
-  }
-  commanded_linear_ = output.linear_mps;
-  commanded_time_ = time_s;
-  return output;
-}
-
-NavigationOutput Navigator::Decide(double time_s) {
   NavigationOutput output;
   if (!pose_) {
     output.mode = mode_;

@@ -95,30 +95,6 @@ TEST(NavigatorTest, TeleopObeysTheDeadManTimeoutAndTheSafetyLayer) {
   EXPECT_TRUE(out.safety_limited);
 }
 
-// The base cannot shed its speed at once: a turn ordered while it still coasts is eased until
-// the braking path is clear (LimitTurnWhileBraking).
-TEST(NavigatorTest, ATurnOrderedWhileTheBaseStillCoastsIsEased) {
-  Navigator navigator(Options(Mode::kIdle));
-  navigator.SetPose(Pose2{}, 0);
-  Scan(&navigator, 25);
-  navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
-  navigator.SetTeleop(0.4, 0, 0.0);
-  EXPECT_DOUBLE_EQ(navigator.Update(0.0).linear_mps, 0.4);
-  // A post 0.42 m away to the left front (beam 161 of 181, at 71 degrees).
-  std::vector<float> ranges(181, 25.0f);
-  ranges[161] = 0.42f;
-  navigator.SetScan(-M_PI / 2, M_PI / 180, ranges, 20.0);
-  navigator.SetTeleop(0, 1.5, 0.05);
-  NavigationOutput out = navigator.Update(0.05);
-  EXPECT_EQ(out.linear_mps, 0);
-  EXPECT_LT(out.angular_rps, 1.5);
-  EXPECT_TRUE(out.safety_limited);
-  // Half a second later the base has stopped: it may turn on the spot.
-  navigator.SetTeleop(0, 1.5, 0.6);
-  out = navigator.Update(0.6);
-  EXPECT_DOUBLE_EQ(out.angular_rps, 1.5);
-}
-
 TEST(NavigatorTest, StopAndResumeReturnToThePreviousMode) {
   Navigator navigator(Options(Mode::kExplore));
   navigator.SetPose(Pose2{}, 0);

@@ -47,25 +47,5 @@ TEST(LimitSpeedTest, PointsBesideTheCorridorOrBehindDoNotLimit) {
   EXPECT_DOUBLE_EQ(LimitSpeed(0.5, 0.0, {Vec2(NAN, 0)}, options), 0.5);
 }
 
-TEST(LimitTurnWhileBrakingTest, ASharpTurnWhileStillCoastingIsEased) {
-  SafetyOptions options;
-  // A post beside the robot's left front: clear while it brakes straight on from 0.4 m/s, but
-  // a hard left turn ordered with no speed (which LimitSpeed passes: it checks nothing) sweeps
-  // the still-coasting disc into it.
-  const std::vector<Vec2> post = {Vec2(0.12, 0.41)};
-  EXPECT_EQ(LimitSpeed(0.0, 1.5, post, options), 0);
-  const double eased = LimitTurnWhileBraking(0.4, 1.5, post, options);
-  EXPECT_GE(eased, 0);
-  EXPECT_LT(eased, 1.5);
-  EXPECT_DOUBLE_EQ(LimitTurnWhileBraking(0.4, -1.5, post, options), -1.5);  // away from it
-  EXPECT_DOUBLE_EQ(LimitTurnWhileBraking(0.0, 1.5, post, options), 1.5);    // standing still
-  EXPECT_DOUBLE_EQ(LimitTurnWhileBraking(0.05, 1.5, post, options), 1.5);   // barely moving
-  // Backing up at 0.4 m/s with the post behind-left: turning right swings the back into it.
-  const std::vector<Vec2> behind = {Vec2(-0.12, 0.41)};
-  EXPECT_LT(LimitTurnWhileBraking(-0.4, -1.5, behind, options), 0);
-  EXPECT_GT(LimitTurnWhileBraking(-0.4, -1.5, behind, options), -1.5);
-  EXPECT_EQ(LimitTurnWhileBraking(0.4, NAN, post, options), 0);
-}
-
 }  // namespace
 }  // namespace saviour::navigation

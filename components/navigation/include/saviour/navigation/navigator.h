@@ -158,7 +158,6 @@ class Navigator {
   void SwitchTo(Mode mode);
   bool Autonomous() const;
   std::optional<Vec2> CurrentTarget();
-  NavigationOutput Decide(double time_s);  // Update before the turn-while-braking guard
   NavigationOutput FollowField(NavigationOutput output, double time_s);
   // Force 4's direction along the planned path (ExplorationPlanOptions); nullopt: no path.
   std::optional<Vec2> PlannedExploration(double time_s);
@@ -196,7 +195,6 @@ class Navigator {
   double escape_until_ = -1;
   double escape_turn_ = 0;
   int last_turn_sign_ = 0;
-  double commanded_linear_ = 0, commanded_time_ = -1e9;  // the last Update's speed
 };
 
 }  // namespace saviour::navigation

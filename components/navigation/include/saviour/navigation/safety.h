@@ -24,15 +24,6 @@ struct SafetyOptions {
 double LimitSpeed(double requested_mps, double angular_rps,
                   const std::vector<Vec2>& points_robot_frame, const SafetyOptions& options);
 
-// Largest turn rate in [0, |angular_rps|] (same sign) at which a base now moving at
-// `current_mps` keeps its disc clear of `points` while it brakes to a stop: it slows at
-// deceleration_mps2 after reaction_time_s and turns all the while, so a sharp turn ordered
-// with a lower speed sweeps a tighter curve than the arc LimitSpeed checked for that speed.
-// 0 when no rate is clear.
-double LimitTurnWhileBraking(double current_mps, double angular_rps,
-                             const std::vector<Vec2>& points_robot_frame,
-                             const SafetyOptions& options);
-
 }  // namespace saviour::navigation
 
 #endif  // SAVIOUR_NAVIGATION_SAFETY_H_
