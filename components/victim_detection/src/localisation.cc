@@ -81,7 +81,10 @@ Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& h,
     const double head_above_camera_m =
         (standing ? options.standing_height_m : options.sitting_height_m) - camera.height_m;
     const double head_rows = camera.cy - top_v;
-    if (box.y >= 1 && head_above_camera_m > 0 && head_rows > 1) {
+    // Only the trained detector's box is fitted to the head's top; the anchors made from stock
+    // cascades' faces and bodies are scaled from their widths.
+    const bool top_is_head = h.parts.empty() || h.parts.front().kind == PartKind::kUprightTrained;
+    if (top_is_head && box.y >= 1 && head_above_camera_m > 0 && head_rows > 1) {
       // The head's height above the lens is the longer lever, and the box's width is the
       // detector's window scaled, which fits a standing figure's head and shoulders loosely.
       depth = camera.fy * head_above_camera_m / head_rows;

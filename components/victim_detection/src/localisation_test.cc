@@ -68,6 +68,14 @@ TEST(LocalisationTest, AnUprightDepthComesFromTheHeadUnlessTheHeadIsCut) {
   EXPECT_NEAR(fix.value().depth_m, 3.3, 1e-6);
   EXPECT_NEAR(fix.value().robot.y, 0.2, 0.02);
 
+  // Anchored on a stock face cascade, the box is scaled from the face's width and its top is
+  // no measure of the head: the width counts.
+  VictimHypothesis face = wide;
+  face.parts.push_back({PartKind::kFrontalFace, cv::Rect(150, 60, 20, 20), 1.0});
+  fix = Localise(kCamera, face, {}, nullptr, {});
+  ASSERT_TRUE(fix.ok()) << fix.status().message();
+  EXPECT_NEAR(fix.value().depth_m, 3.3 / 1.12, 1e-6);
+
   VictimHypothesis cut = UprightAt(1.6, 0.1, /*standing=*/true);
   ASSERT_LT(cut.anchor_box.y, 0);  // the head is above the image
   cut.anchor_box.height += cut.anchor_box.y;

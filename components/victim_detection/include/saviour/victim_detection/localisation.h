@@ -46,8 +46,9 @@ struct ScanView {
 struct LocalisationOptions {
   // Head-and-shoulders width and head height of an upright victim: sitting and standing
   // figures differ, and the height of the head above the floor tells them apart. The depth
-  // comes from the head's height above the lens (the box's top row); from the width only when
-  // the head is cut by the image's top border.
+  // comes from the head's height above the lens (the box's top row) when the hypothesis is
+  // anchored on the trained upright detector (or has no parts); from the width when the head
+  // is cut by the image's top border or the anchor was scaled from a stock cascade's part.
   double sitting_width_m = 0.60, sitting_height_m = 1.15;
   double standing_width_m = 0.55, standing_height_m = 1.70;
   double lying_length_m = 1.7;  // a lying victim's length ...
