@@ -121,9 +121,12 @@ saviour_test(victim_process_test SRCS victims/victim_process_test.cc
 add_dependencies(victim_process_test saviour-sim saviour-victims saviour ground_truth_pose_fixture)
 
 # The mission scenario through saviour launch (launch_configs/test_mission.yaml and
-# three_host_mission.yaml), judged by its own report.
+# three_host_mission.yaml), judged by its own report. The three-host case shares the Fast DDS
+# case's domains, and network namespaces do not keep them apart: Fast DDS's shared-memory
+# transport works through /dev/shm, which the namespaces share. So the cases take turns.
 saviour_test(mission_launch_test SRCS mission/mission_launch_test.cc
-  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 400)
+  DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 400
+  RESOURCE_LOCK mission_domains)
 add_dependencies(mission_launch_test saviour-launch saviour-sim saviour-slam saviour-navigation
                  saviour-victims saviour-routing saviour-station saviour-bag saviour-report
                  saviour)

@@ -27,13 +27,14 @@ function(saviour_executable name)
   target_link_libraries(${name} PRIVATE ${ARG_DEPS})
 endfunction()
 
-# saviour_test(NAME SRCS ... [DEPS ...] [LABELS ...] [TIMEOUT s]): a GoogleTest program
-# registered with CTest. Tests are discovered per case so they show up one by one.
+# saviour_test(NAME SRCS ... [DEPS ...] [LABELS ...] [TIMEOUT s] [RESOURCE_LOCK name]): a
+# GoogleTest program registered with CTest. Tests are discovered per case so they show up one
+# by one; cases holding the same RESOURCE_LOCK never run at the same time under ctest -j.
 function(saviour_test name)
   if(NOT SAVIOUR_BUILD_TESTS)
     return()
   endif()
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SRCS;DEPS;LABELS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SRCS;DEPS;LABELS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 60)
   endif()
@@ -49,6 +50,9 @@ function(saviour_test name)
   set(properties TIMEOUT ${ARG_TIMEOUT})
   if(ARG_LABELS)
     list(APPEND properties LABELS "${ARG_LABELS}")
+  endif()
+  if(ARG_RESOURCE_LOCK)
+    list(APPEND properties RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
   endif()
   gtest_discover_tests(${name} PROPERTIES ${properties} DISCOVERY_TIMEOUT 30)
 endfunction()
