@@ -122,8 +122,10 @@ add_dependencies(victim_process_test saviour-sim saviour-victims saviour ground_
 
 # The mission scenario through saviour launch (launch_configs/test_mission.yaml and
 # three_host_mission.yaml), judged by its own report. The three-host case shares the Fast DDS
-# case's domains, and network namespaces do not keep them apart: Fast DDS's shared-memory
-# transport works through /dev/shm, which the namespaces share. So the cases take turns.
+# case's domains. Its network namespaces should keep them apart (a Fast DDS publisher in a
+# namespace was not heard from outside it, shared memory included), but the one time the
+# three-host case failed, the two were running together; the cases take turns, so that no
+# failure of theirs can come from a shared domain.
 saviour_test(mission_launch_test SRCS mission/mission_launch_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 400
   RESOURCE_LOCK mission_domains)

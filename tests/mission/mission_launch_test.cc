@@ -10,9 +10,9 @@
 // The same scenario runs with the robots on Cyclone DDS (the station on Fast DDS), with 20 %
 // loss on every radio hop, and on three network-namespace hosts
 // (launch_configs/three_host_mission.yaml). Domains: 127-129 air 163 (Fast DDS; also the
-// three hosts, subnet 10.77.105: their namespaces share /dev/shm and so Fast DDS's
-// shared-memory transport, so tests/CMakeLists.txt has these cases take turns), 193-195 air
-// 196 (Cyclone), 62-64 air 223 (loss). HTTP ports 18096-18099.
+// three hosts, subnet 10.77.105, whose namespaces are a network of their own; the cases take
+// turns all the same, tests/CMakeLists.txt), 193-195 air 196 (Cyclone), 62-64 air 223 (loss).
+// HTTP ports 18096-18099.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
