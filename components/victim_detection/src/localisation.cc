@@ -73,14 +73,14 @@ Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& h,
   double depth;
   if (h.pose == BodyPose::kUpright) {
     // Take the head height that the box's top and the depth agree on, sitting or standing.
-    const double top_v = box.y - 0.5;  // the box's top edge in pixel-centre coordinates
+    // Rows from the optical axis up to the box's top edge (pixel-centre coordinates).
+    const double head_rows = camera.cy - (box.y - 0.5);
     const double mean_width = 0.5 * (options.sitting_width_m + options.standing_width_m);
     const double rough = DepthFromWidth(camera, box.width, mean_width);
-    const double head_m = camera.height_m + (camera.cy - top_v) * rough / camera.fy;
+    const double head_m = camera.height_m + head_rows * rough / camera.fy;
     const bool standing = head_m > 0.5 * (options.sitting_height_m + options.standing_height_m);
     const double head_above_camera_m =
         (standing ? options.standing_height_m : options.sitting_height_m) - camera.height_m;
-    const double head_rows = camera.cy - top_v;
     // Only the trained detector's box is fitted to the head's top; the anchors made from stock
     // cascades' faces and bodies are scaled from their widths.
     const bool top_is_head = h.parts.empty() || h.parts.front().kind == PartKind::kUprightTrained;
@@ -89,7 +89,7 @@ Result<VictimFix> Localise(const CameraModel& camera, const VictimHypothesis& h,
       // detector's window scaled, which fits a standing figure's head and shoulders loosely.
       depth = camera.fy * head_above_camera_m / head_rows;
     } else {
-      // The head is cut by the image's top border (or level with the lens): only the width.
+      // A stock cascade's anchor, or the head cut by the image's top border: only the width.
       depth = DepthFromWidth(camera, box.width,
                              standing ? options.standing_width_m : options.sitting_width_m);
     }
