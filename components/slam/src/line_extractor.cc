@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace saviour::slam {
 namespace {
@@ -112,6 +113,8 @@ ExtractionResult LineExtractor::Extract(const LaserScan& scan) const {
       Segment s;
       s.start = c + d * (pts[begin] - c).dot(d);
       s.end = c + d * (pts[end - 1] - c).dot(d);
+      // The side it was seen from on the left, whichever way the beams turn (header).
+      if (s.start.x() * s.end.y() - s.start.y() * s.end.x() < 0) std::swap(s.start, s.end);
       s.rms_m = rms;
       s.num_points = static_cast<int>(end - begin);
       if (s.length() < o.min_length_m || rms > o.max_rms_m) return;

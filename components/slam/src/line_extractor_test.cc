@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -44,6 +45,26 @@ TEST(LineExtractorTest, FindsTheFourWallsOfARoom) {
   }
   // Corners split walls: no segment bends round a corner (all are straight within noise).
   EXPECT_LE(r.segments.size(), 6u);
+}
+
+// Whichever way the beams turn, every segment has the sensor on its left: the face it saw.
+TEST(LineExtractorTest, SegmentsFaceTheSensor) {
+  std::mt19937 rng(7);
+  const auto walls = testing::Room(-3, -2, 5, 4);
+  LaserScan scan = testing::Cast(walls, Pose2(0.5, 0.3, 0.4), 361, 0.01, &rng);
+  LaserScan reversed = scan;
+  reversed.angle_min_rad =
+      scan.angle_min_rad + scan.angle_increment_rad * (scan.ranges_m.size() - 1);
+  reversed.angle_increment_rad = -scan.angle_increment_rad;
+  std::reverse(reversed.ranges_m.begin(), reversed.ranges_m.end());
+  for (const LaserScan& s : {scan, reversed}) {
+    const ExtractionResult r = LineExtractor(CreateLineExtractorOptions()).Extract(s);
+    ASSERT_TRUE(r.ok) << r.error;
+    ASSERT_GE(r.segments.size(), 3u);
+    for (const Segment& segment : r.segments) {
+      EXPECT_GT(segment.normal().dot(-segment.start), 0.0);  // normal towards the origin
+    }
+  }
 }
 
 TEST(LineExtractorTest, EndpointsStopAtCorners) {

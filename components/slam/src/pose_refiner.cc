@@ -47,6 +47,10 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
         const Segment& s = segs[id];
         const Eigen::Vector2d& u = reference.direction(id);
         if (has_dir && std::abs(u.x() * d.y() - u.y() * d.x()) > sin_tol) continue;
+        // Only the face towards the sensor can have returned the beam (segments face their
+        // observer, LineExtraction::segments).
+        const Eigen::Vector2d as = trans - s.start;
+        if (u.x() * as.y() - u.y() * as.x() <= 0) continue;
         const Eigen::Vector2d ap = p - s.start;
         const double t = ap.dot(u);
         if (t < -o.overlap_margin_m || t > reference.length(id) + o.overlap_margin_m) continue;

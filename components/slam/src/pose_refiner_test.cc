@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <utility>
 
 #include "saviour/slam/line_extractor.h"
 #include "synthetic_world.h"
@@ -48,6 +49,29 @@ TEST(PoseRefinerTest, RecoversOffsetInLRoom) {
   EXPECT_NEAR(r.pose.x, truth.x, 0.01);
   EXPECT_NEAR(r.pose.y, truth.y, 0.01);
   EXPECT_NEAR(RadToDeg(r.pose.theta), RadToDeg(truth.theta), 0.1);
+}
+
+// Walls 0.1 m thick, mapped from both sides: each face is a segment facing its side. A guess
+// 0.07 m off puts the scan's points nearer the outer faces; only the faces towards the
+// sensor may match them, so the pose still comes out right.
+TEST(PoseRefinerTest, MatchesOnlyTheFacesTowardsTheSensor) {
+  std::mt19937 rng(3);
+  const auto walls = testing::Room(-3, -2, 5, 4);  // counter-clockwise: faces the inside
+  const Pose2 truth(0.5, 0.3, DegToRad(10.0));
+  const LaserScan scan = testing::Cast(walls, truth, 361, 0.01, &rng);
+  const ExtractionResult e = LineExtractor(CreateLineExtractorOptions()).Extract(scan);
+  ASSERT_TRUE(e.ok) << e.error;
+  std::vector<Segment> map = WallSegments(walls);
+  for (Segment outer : WallSegments(testing::Room(-3.1, -2.1, 5.1, 4.1))) {
+    std::swap(outer.start, outer.end);  // facing the outside
+    map.push_back(outer);
+  }
+  const SegmentIndex index(map, 0.5, 0.35);
+  const Pose2 guess(truth.x + 0.07, truth.y + 0.07, truth.theta);
+  const RefineResult r = PoseRefiner(CreatePoseRefinerOptions()).Refine(PointsOf(e), index, guess);
+  ASSERT_TRUE(r.ok);
+  EXPECT_NEAR(r.pose.x, truth.x, 0.01);
+  EXPECT_NEAR(r.pose.y, truth.y, 0.01);
 }
 
 TEST(PoseRefinerTest, CorridorKeepsAxisFromGuess) {

@@ -41,7 +41,9 @@ void SegmentMap::Unindex(int id) {
 bool SegmentMap::Compatible(const Segment& m, const Segment& s) const {
   const Eigen::Vector2d u = m.direction();
   const Eigen::Vector2d v = s.direction();
-  if (std::abs(u.x() * v.y() - u.y() * v.x()) > std::sin(DegToRad(options_.fuse_angle_deg))) {
+  // Facing the same way (LineExtraction::segments): the faces of a thin wall stay apart.
+  if (u.dot(v) <= 0 ||
+      std::abs(u.x() * v.y() - u.y() * v.x()) > std::sin(DegToRad(options_.fuse_angle_deg))) {
     return false;
   }
   const Eigen::Vector2d n(-u.y(), u.x());

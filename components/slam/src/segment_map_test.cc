@@ -63,11 +63,22 @@ TEST(SegmentMapTest, ReanchorMovesSegmentsWithTheirKeyframe) {
   EXPECT_EQ(map.alive_count(), 1);
 }
 
+// Segments face the side they were seen from: a 5 cm wall seen from both sides is two segments.
+TEST(SegmentMapTest, TheTwoFacesOfAThinWallStayApart) {
+  SegmentMap map(CreateSegmentMapOptions());
+  map.Insert(Seg(0, 0, 4, 0), 0);
+  map.Insert(Seg(4, 0.05, 0, 0.05), 1);
+  EXPECT_EQ(map.alive_count(), 2);
+  map.Insert(Seg(1, 0.02, 3, 0.02), 2);  // the first face again
+  EXPECT_EQ(map.alive_count(), 2);
+}
+
 TEST(SegmentMapTest, CoversOnlyWhatAMapSegmentAlreadySpans) {
   SegmentMap map(CreateSegmentMapOptions());
   map.Insert(Seg(0, 0, 4, 0), 0);
   EXPECT_TRUE(map.Covers(Seg(1, 0.01, 3, 0.01), 0.05));  // inside, within the fuse band
-  EXPECT_TRUE(map.Covers(Seg(3.02, 0, 0.5, 0), 0.05));   // reversed direction, within margin
+  EXPECT_TRUE(map.Covers(Seg(0.5, 0, 3.02, 0), 0.05));   // within margin
+  EXPECT_FALSE(map.Covers(Seg(3, 0, 1, 0), 0.05));       // reversed: the wall's other face
   EXPECT_FALSE(map.Covers(Seg(3, 0, 4.5, 0), 0.05));     // extends the wall by 0.5 m
   EXPECT_FALSE(map.Covers(Seg(1, 0.3, 3, 0.3), 0.05));   // parallel, 0.3 m off
   EXPECT_FALSE(map.Covers(Seg(2, -1, 2, 1), 0.05));      // crossing

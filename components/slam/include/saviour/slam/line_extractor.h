@@ -44,8 +44,11 @@ LineExtractorOptions CreateLineExtractorOptions();
 
 struct ExtractionResult {
   bool ok = false;
-  std::string error;                          // why the scan was rejected, when !ok
-  std::vector<Segment> segments;              // robot frame
+  std::string error;  // why the scan was rejected, when !ok
+  // Robot frame, each running counter-clockwise around the sensor: the sensor, and so the
+  // face of the wall the beams saw, is on its left (Segment::normal points at it). The two
+  // faces of a wall seen from both sides are two segments facing apart.
+  std::vector<Segment> segments;
   std::vector<Eigen::Vector2d> points;        // robot-frame points that support a segment
   std::vector<int> point_segment;             // index into segments for each entry of points
   std::vector<Eigen::Vector2d> valid_points;  // every valid beam's point, robot frame

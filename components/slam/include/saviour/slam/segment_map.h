@@ -1,5 +1,6 @@
 // The global segment map: segments in the world frame, each anchored to the keyframe that
-// first observed it. A new segment that is collinear with and overlaps (or nearly touches) a
+// first observed it. A new segment that is collinear with, faces the same way as (the side it
+// was seen from, LineExtraction::segments) and overlaps (or nearly touches) a
 // map segment is fused into it, so the map grows with the explored area rather than with the
 // number of scans. Not thread-safe: one writer, no concurrent readers.
 #ifndef SAVIOUR_SLAM_SEGMENT_MAP_H_
