@@ -26,7 +26,8 @@ const std::string kOffice = std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/w
 const char* const kRoute = "5,15 12,15 12,9 10,5 14,5 12,9 12,15 20,15";
 
 // Fraction of the summed length of `segments` ([x0, y0, x1, y1] each) that lies within
-// `tolerance_m` of some world segment, sampled every centimetre.
+// `tolerance_m` of some wall's surface (the world's walls are wall_thickness_m thick), sampled
+// every centimetre.
 // Segments mostly off the walls are listed in `off`.
 double FractionOnWalls(const nlohmann::json& segments, const saviour::simulator::World& world,
                        double tolerance_m, double* total_m, std::string* off) {
@@ -41,7 +42,8 @@ double FractionOnWalls(const nlohmann::json& segments, const saviour::simulator:
       const saviour::simulator::Vec2 p = a + (b - a) * ((i + 0.5) / samples);
       double nearest = 1e9;
       for (const auto& w : world.segments) {
-        nearest = std::min(nearest, saviour::simulator::PointSegmentDistance(p, w.segment));
+        nearest = std::min(nearest, saviour::simulator::PointWallDistance(
+                                        p, w.segment, world.wall_thickness_m / 2));
       }
       if (nearest <= tolerance_m) segment_on += length / samples;
     }

@@ -154,7 +154,8 @@ int main(int argc, char** argv) {
       std::cerr << "error: " << textures.status().message() << " (see --textures)\n";
       return 1;
     }
-    const saviour::simulator::SegmentIndex index(world.value().segments);
+    const saviour::simulator::SegmentIndex index(world.value().segments, 1.0,
+                                                 world.value().wall_thickness_m);
     saviour::simulator::RgbImage image;
     saviour::simulator::Camera(saviour::simulator::CameraOptions{}, std::move(textures).value())
         .Render(world.value(), index, pose, &image);

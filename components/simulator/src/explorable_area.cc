@@ -15,7 +15,7 @@ double ExplorableArea(const World& world, double cell_m, double range_max_m) {
   world.Bounds(&lo, &hi);
   const int width = static_cast<int>(std::ceil((hi.x() - lo.x()) / cell_m)) + 1;
   const int height = static_cast<int>(std::ceil((hi.y() - lo.y()) / cell_m)) + 1;
-  const SegmentIndex index(world.segments, 1.0);
+  const SegmentIndex index(world.segments, 1.0, world.wall_thickness_m);
   auto centre = [&](int x, int y) -> Vec2 { return lo + cell_m * Vec2(x + 0.5, y + 0.5); };
   const Vec2 start = world.robot_starts.front().pose.position();
   const int sx = static_cast<int>(std::floor((start.x() - lo.x()) / cell_m));

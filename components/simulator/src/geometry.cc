@@ -91,4 +91,56 @@ double PointSegmentDistance(const Vec2& point, const Segment& segment) {
   return (point - (segment.a + u * edge)).norm();
 }
 
+namespace {
+
+// The wall's rectangle: its centre, unit axis along the segment, and half extents.
+struct WallBox {
+  Vec2 centre, along;
+  double half_length, half_width;
+};
+
+WallBox BoxOf(const Segment& segment, double half_thickness_m) {
+  const Vec2 edge = segment.b - segment.a;
+  const double length = edge.norm();
+  return {(segment.a + segment.b) / 2, length > 0 ? Vec2(edge / length) : Vec2(1, 0),
+          length / 2 + half_thickness_m, half_thickness_m};
+}
+
+}  // namespace
+
+std::optional<double> RayWallDistance(const Vec2& origin, const Vec2& direction,
+                                      const Segment& segment, double half_thickness_m) {
+  if (half_thickness_m <= 0) {
+    return RaySegmentDistance(origin, direction, segment);
+  }
+  if (PointWallDistance(origin, segment, half_thickness_m) == 0) {
+    return 0.0;
+  }
+  // From outside, the first contact is on one of the rectangle's four sides.
+  const WallBox box = BoxOf(segment, half_thickness_m);
+  const Vec2 u = box.along * box.half_length,
+             v = Vec2(-box.along.y(), box.along.x()) * box.half_width;
+  const Vec2 corners[4] = {box.centre - u - v, box.centre + u - v, box.centre + u + v,
+                           box.centre - u + v};
+  std::optional<double> best;
+  for (int i = 0; i < 4; ++i) {
+    auto t = RaySegmentDistance(origin, direction, {corners[i], corners[(i + 1) % 4]});
+    if (t && (!best || *t < *best)) {
+      best = t;
+    }
+  }
+  return best;
+}
+
+double PointWallDistance(const Vec2& point, const Segment& segment, double half_thickness_m) {
+  if (half_thickness_m <= 0) {
+    return PointSegmentDistance(point, segment);
+  }
+  const WallBox box = BoxOf(segment, half_thickness_m);
+  const Vec2 d = point - box.centre;
+  const double along = std::abs(d.dot(box.along)) - box.half_length;
+  const double across = std::abs(Cross(box.along, d)) - box.half_width;
+  return Vec2(std::max(along, 0.0), std::max(across, 0.0)).norm();
+}
+
 }  // namespace saviour::simulator

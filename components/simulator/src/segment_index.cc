@@ -35,8 +35,11 @@ bool SegmentMeetsBox(const Segment& s, const Vec2& lo, const Vec2& hi) {
 
 }  // namespace
 
-SegmentIndex::SegmentIndex(std::vector<WorldSegment> segments, double cell_size_m)
-    : segments_(std::move(segments)), cell_size_m_(cell_size_m) {
+SegmentIndex::SegmentIndex(std::vector<WorldSegment> segments, double cell_size_m,
+                           double thickness_m)
+    : segments_(std::move(segments)),
+      cell_size_m_(cell_size_m),
+      half_thickness_m_(thickness_m / 2) {
   Vec2 lo(0, 0), hi(1, 1);
   if (!segments_.empty()) {
     lo = hi = segments_[0].segment.a;
@@ -45,14 +48,18 @@ SegmentIndex::SegmentIndex(std::vector<WorldSegment> segments, double cell_size_
       hi = hi.cwiseMax(s.segment.a).cwiseMax(s.segment.b);
     }
   }
-  // One spare cell on each side, so segments on the border are never on the grid's edge.
+  // One spare cell on each side beyond the walls' surfaces, so no wall is on the grid's edge.
+  lo -= Vec2(2 * half_thickness_m_, 2 * half_thickness_m_);
+  hi += Vec2(2 * half_thickness_m_, 2 * half_thickness_m_);
   origin_ = lo - Vec2(cell_size_m_, cell_size_m_);
   width_ = static_cast<int>(std::ceil((hi.x() - origin_.x()) / cell_size_m_)) + 1;
   height_ = static_cast<int>(std::ceil((hi.y() - origin_.y()) / cell_size_m_)) + 1;
 
-  // Each segment goes into every cell it meets, widened by a margin so a beam running along a
-  // cell border still finds it.
-  const double margin = 1e-6;
+  // Each segment goes into every cell its wall may reach: the cells its centre line meets when
+  // they are widened by the wall's half thickness (its rectangle lies within that distance of
+  // the line, corners included, only up to sqrt 2 times it: hence the factor), plus a margin so
+  // a beam running along a cell border still finds it.
+  const double margin = std::sqrt(2.0) * half_thickness_m_ + 1e-6;
   std::vector<std::vector<uint32_t>> cells(static_cast<size_t>(width_) * height_);
   for (uint32_t i = 0; i < segments_.size(); ++i) {
     const Segment& s = segments_[i].segment;
@@ -89,7 +96,8 @@ double SegmentIndex::CastRay(const Vec2& origin, const Vec2& direction, double m
   double best = max_range_m;
   Traverse(origin, origin + direction * max_range_m, [&](int cell, double t_exit) {
     for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-      auto t = RaySegmentDistance(origin, direction, segments_[cell_items_[k]].segment);
+      auto t =
+          RayWallDistance(origin, direction, segments_[cell_items_[k]].segment, half_thickness_m_);
       if (t && *t < best) {
         best = *t;
       }
@@ -107,7 +115,7 @@ void SegmentIndex::RayHits(const Vec2& origin, const Vec2& direction, double max
   Traverse(origin, origin + direction * max_range_m, [&](int cell, double) {
     for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
       const uint32_t i = cell_items_[k];
-      auto t = RaySegmentDistance(origin, direction, segments_[i].segment);
+      auto t = RayWallDistance(origin, direction, segments_[i].segment, half_thickness_m_);
       if (t && *t < max_range_m) {
         hits->push_back({*t, i});
       }
@@ -135,7 +143,8 @@ double SegmentIndex::Clearance(const Vec2& point, double search_radius_m) const 
     for (int x = x0; x <= x1; ++x) {
       const int cell = y * width_ + x;
       for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-        best = std::min(best, PointSegmentDistance(point, segments_[cell_items_[k]].segment));
+        best = std::min(
+            best, PointWallDistance(point, segments_[cell_items_[k]].segment, half_thickness_m_));
       }
     }
   }

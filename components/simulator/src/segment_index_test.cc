@@ -31,7 +31,9 @@ TEST(SegmentIndexTest, RaysFromOutsideTheGridStillHit) {
   EXPECT_NEAR(index.CastRay({-15, 5}, {1, 0}, 20), 15.0, 1e-12);
 }
 
-TEST(SegmentIndexTest, AgreesWithBruteForceOnRandomWorlds) {
+// A random world of 400 short segments, cast at from 5000 random rays, against a loop over
+// every segment; with `thickness_m` the walls are rectangles.
+void ExpectAgreesWithBruteForce(double thickness_m) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> coord(0, 50), unit(-1, 1), angle(-M_PI, M_PI);
   std::vector<WorldSegment> segments;
@@ -39,19 +41,34 @@ TEST(SegmentIndexTest, AgreesWithBruteForceOnRandomWorlds) {
     const Vec2 a(coord(rng), coord(rng));
     segments.push_back({{a, a + Vec2(unit(rng), unit(rng)) * 4}});
   }
-  const SegmentIndex index(segments, 1.3);
+  const SegmentIndex index(segments, 1.3, thickness_m);
   for (int i = 0; i < 5000; ++i) {
     const Vec2 origin(coord(rng), coord(rng));
     const double a = angle(rng);
     const Vec2 direction(std::cos(a), std::sin(a));
-    double expected = 20;
+    double expected = 20, clearance = 3;
     for (const auto& s : segments) {
-      if (auto t = RaySegmentDistance(origin, direction, s.segment); t && *t < expected) {
+      auto t = RayWallDistance(origin, direction, s.segment, thickness_m / 2);
+      if (t && *t < expected) {
         expected = *t;
       }
+      clearance = std::min(clearance, PointWallDistance(origin, s.segment, thickness_m / 2));
     }
     ASSERT_NEAR(index.CastRay(origin, direction, 20), expected, 1e-9) << "ray " << i;
+    ASSERT_NEAR(index.Clearance(origin, 3), clearance, 1e-9) << "point " << i;
   }
+}
+
+TEST(SegmentIndexTest, AgreesWithBruteForceOnRandomWorlds) { ExpectAgreesWithBruteForce(0); }
+
+TEST(SegmentIndexTest, AgreesWithBruteForceWithThickWalls) { ExpectAgreesWithBruteForce(0.3); }
+
+TEST(SegmentIndexTest, AThickWallSeenEndOnReturnsTheRay) {
+  // A door jamb: the wall ends at x = 4 and the robot stands on its line.
+  const SegmentIndex thin({{{{4, 0}, {10, 0}}}}), thick({{{{4, 0}, {10, 0}}}}, 1.0, 0.1);
+  EXPECT_NEAR(thin.CastRay({1, 0}, {1, 0}, 20), 20.0, 1e-12);
+  EXPECT_NEAR(thick.CastRay({1, 0}, {1, 0}, 20), 2.95, 1e-12);
+  EXPECT_NEAR(thick.CastRay({5, 3}, {0, -1}, 20), 2.95, 1e-12);  // the flank, 5 cm off the line
 }
 
 TEST(SegmentIndexTest, CountsEachCrossedSegmentOnce) {
@@ -77,6 +94,13 @@ TEST(SegmentIndexTest, Clearance) {
   EXPECT_NEAR(index.Clearance({1, 5}, 2), 1.0, 1e-12);
   EXPECT_NEAR(index.Clearance({5, 5}, 2), 2.0, 1e-12);  // capped at the search radius
   EXPECT_NEAR(index.Clearance({0.3, 0.4}, 2), 0.3, 1e-12);
+}
+
+TEST(SegmentIndexTest, ClearanceIsToTheWallsSurface) {
+  const SegmentIndex index(Room(10, 10), 1.0, 0.2);
+  EXPECT_NEAR(index.Clearance({1, 5}, 2), 0.9, 1e-12);
+  EXPECT_NEAR(index.Clearance({0.05, 5}, 2), 0.0, 1e-12);  // inside the wall
+  EXPECT_NEAR(index.thickness_m(), 0.2, 1e-12);
 }
 
 }  // namespace

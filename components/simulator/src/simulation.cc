@@ -71,7 +71,7 @@ Simulation::Simulation(World world, const SimulationOptions& options,
                        std::vector<RgbaTexture> victim_textures)
     : world_(std::move(world)),
       options_(options),
-      index_(world_.segments, 1.0),
+      index_(world_.segments, 1.0, world_.wall_thickness_m),
       laser_(options.laser),
       radio_(world_.radio, index_),
       camera_(options.camera, std::move(victim_textures)),

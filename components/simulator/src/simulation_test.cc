@@ -129,7 +129,8 @@ TEST(SimulationTest, DrivingIntoTheWallIsACollision) {
     sim->Step(nullptr);
   }
   EXPECT_EQ(sim->truth(0).collisions, 1u);
-  EXPECT_NEAR(sim->truth(0).pose.x_m, 5 - 0.3, 0.01);
+  // Stopped at its radius from the wall's face, half the wall's thickness short of its line.
+  EXPECT_NEAR(sim->truth(0).pose.x_m, 5 - 0.05 - 0.3, 0.01);
   // Odometry kept counting while the wheels slipped against the wall.
   EXPECT_GT(sim->odometry(0).pose().x_m, sim->truth(0).pose.x_m - 2 + 0.02);
 }

@@ -72,6 +72,15 @@ class Parser {
     return value;
   }
 
+  double NonNegative(const YAML::Node& map, const char* key, const std::string& where,
+                     double fallback) const {
+    const double value = Number(map, key, where, fallback);
+    if (value < 0) {
+      Fail(map[key], where + "." + key + ": must be >= 0");
+    }
+    return value;
+  }
+
   std::string String(const YAML::Node& node, const std::string& where) const {
     if (!node || !node.IsScalar()) {
       Fail(node, where + ": expected a string");
@@ -232,9 +241,10 @@ class Parser {
     if (!root.IsMap()) {
       Fail(root, "expected a map at the top level");
     }
-    CheckKeys(root, "world",
-              {"name", "wall_height_m", "victim_scoring_radius_m", "radio", "station", "robots",
-               "walls", "obstacles", "debris", "doors", "victims", "generator"});
+    CheckKeys(
+        root, "world",
+        {"name", "wall_height_m", "wall_thickness_m", "victim_scoring_radius_m", "radio", "station",
+         "robots", "walls", "obstacles", "debris", "doors", "victims", "generator"});
     World world;
     if (root["generator"]) {
       world = GenerateBuilding(Generator(root["generator"]));
@@ -242,6 +252,7 @@ class Parser {
     world.source = file_;
     world.name = root["name"] ? String(root["name"], "name") : file_;
     world.wall_height_m = Positive(root, "wall_height_m", "world", world.wall_height_m);
+    world.wall_thickness_m = NonNegative(root, "wall_thickness_m", "world", world.wall_thickness_m);
     world.victim_scoring_radius_m =
         Positive(root, "victim_scoring_radius_m", "world", world.victim_scoring_radius_m);
     if (root["radio"]) {

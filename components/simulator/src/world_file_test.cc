@@ -8,6 +8,7 @@ namespace saviour::simulator {
 namespace {
 
 constexpr const char* kRoom = R"(name: room
+wall_thickness_m: 0.2
 radio: {path_loss_exponent: 2.0, noise_stddev_db: 1.5}
 station: [1, 1]
 robots:
@@ -30,6 +31,7 @@ TEST(WorldFileTest, ParsesEveryKindOfElement) {
   auto world = ParseWorld(kRoom, "room.yaml");
   ASSERT_TRUE(world.ok()) << world.status().message();
   EXPECT_EQ(world->name, "room");
+  EXPECT_EQ(world->wall_thickness_m, 0.2);
   EXPECT_EQ(world->radio.path_loss_exponent, 2.0);
   EXPECT_EQ(world->radio.noise_stddev_db, 1.5);
   EXPECT_EQ(world->radio.p0_dbm, -49.67);  // default kept
@@ -85,6 +87,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "bad.yaml:3: robots[1].id: duplicate id 'r'"},
         BadCase{"radio:\n  path_loss_exponent: -1\n",
                 "bad.yaml:2: radio.path_loss_exponent: must be > 0"},
+        BadCase{"wall_thickness_m: -0.1\n", "bad.yaml:1: world.wall_thickness_m: must be >= 0"},
         BadCase{"radio: {max_walls: 2.5}\n", "bad.yaml:1: radio.max_walls: expected a whole"},
         BadCase{"name: x\nwalls: [\n  {from: [0, 0]\n", "bad.yaml:4: "},  // YAML syntax
         BadCase{"- just\n- a list\n", "bad.yaml:1: expected a map at the top level"},

@@ -45,6 +45,18 @@ std::optional<double> RaySegmentDistance(const Vec2& origin, const Vec2& directi
 std::optional<double> RayCircleDistance(const Vec2& origin, const Vec2& direction,
                                         const Circle& circle);
 
+// A wall of thickness 2 half_thickness_m around `segment`, with square ends that extend it by
+// half its thickness (as a thick stroke is drawn, so walls meeting at a corner close it): a
+// rectangle. Radius 0 is the bare segment.
+
+// As RaySegmentDistance, for that rectangle; a ray starting inside it hits at t = 0. A ray along
+// the segment's line meets the wall's end.
+std::optional<double> RayWallDistance(const Vec2& origin, const Vec2& direction,
+                                      const Segment& segment, double half_thickness_m);
+
+// Distance from `point` to that rectangle's surface, 0 inside it.
+double PointWallDistance(const Vec2& point, const Segment& segment, double half_thickness_m);
+
 // True iff the closed segments p and q share a point (touching counts).
 bool SegmentsIntersect(const Segment& p, const Segment& q);
 

@@ -17,8 +17,11 @@ namespace saviour::simulator {
 
 class SegmentIndex {
  public:
-  // Indexes `segments` in square cells of `cell_size_m` (> 0).
-  explicit SegmentIndex(std::vector<WorldSegment> segments, double cell_size_m = 1.0);
+  // Indexes `segments` in square cells of `cell_size_m` (> 0). Rays and clearances see every
+  // segment as a wall `thickness_m` (>= 0) thick around it with square ends (RayWallDistance);
+  // the radio's crossings count the bare segments.
+  explicit SegmentIndex(std::vector<WorldSegment> segments, double cell_size_m = 1.0,
+                        double thickness_m = 0);
 
   // Distance from `origin` along the unit vector `direction` to the first segment, or
   // `max_range_m` if none is closer.
@@ -37,10 +40,12 @@ class SegmentIndex {
   void RayHits(const Vec2& origin, const Vec2& direction, double max_range_m,
                std::vector<RayHit>* hits) const;
 
-  // Distance from `point` to the nearest segment, or `search_radius_m` if none is closer.
+  // Distance from `point` to the nearest segment's surface (0 inside it), or `search_radius_m`
+  // if none is closer.
   double Clearance(const Vec2& point, double search_radius_m) const;
 
   const std::vector<WorldSegment>& segments() const { return segments_; }
+  double thickness_m() const { return 2 * half_thickness_m_; }
 
  private:
   // Calls visit(cell_index, t_exit) for every grid cell the segment a-b passes through, in
@@ -52,6 +57,7 @@ class SegmentIndex {
 
   std::vector<WorldSegment> segments_;
   double cell_size_m_;
+  double half_thickness_m_;
   Vec2 origin_{0, 0};
   int width_ = 1, height_ = 1;
   // Segments per cell, CSR layout: cell c holds cell_items_[cell_start_[c] .. cell_start_[c+1]).

@@ -67,6 +67,10 @@ struct World {
   Vec2 station_position{0, 0};
   RadioParameters radio;
   double wall_height_m = 2.5;
+  // Every segment (wall, obstacle, debris, closed door) is a solid this thick around its line,
+  // for the laser, the camera and collisions: a wall seen end-on still returns beams, as
+  // USARSim's do. The radio counts the lines.
+  double wall_thickness_m = 0.1;
   double victim_scoring_radius_m = 1.0;  // a report this close finds a victim
 
   // Axis-aligned box around every segment, victim, start pose and the station.
