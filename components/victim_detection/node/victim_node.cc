@@ -173,6 +173,7 @@ void VictimNode::OnImage(const sensor_msgs::msg::Image& msg) {
     }
   }
   if (!pose || best_gap * 1e-9 > options_.max_pose_gap_s) {
+    ++images_without_pose_;
     node_->logger().Debug("no pose within {} s of the image; skipped", options_.max_pose_gap_s);
     return;
   }
@@ -269,8 +270,9 @@ int RunVictimNode(const std::vector<std::string>& remaining) {
               node.value()->node().domain_id());
   std::fflush(stdout);
   node.value()->node().executor().Spin();
-  std::printf("%d images, %d rejected, %d reports\n", node.value()->images(),
-              node.value()->rejected_images(), node.value()->reports());
+  std::printf("%d images, %d rejected, %d without a pose, %d reports\n", node.value()->images(),
+              node.value()->rejected_images(), node.value()->images_without_pose(),
+              node.value()->reports());
   return 0;
 }
 

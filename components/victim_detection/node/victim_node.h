@@ -56,6 +56,7 @@ class VictimNode {
   const VictimTracker& tracker() const { return tracker_; }
   int images() const { return images_; }
   int rejected_images() const { return rejected_images_; }
+  int images_without_pose() const { return images_without_pose_; }
   int reports() const { return reports_; }
 
   // The callbacks (public for tests on the fake backend).
@@ -76,7 +77,7 @@ class VictimNode {
   std::optional<ScanView> scan_;
   std::shared_ptr<dds::Publisher<saviour_msgs::msg::VictimReport>> reports_publisher_;
   std::vector<std::shared_ptr<void>> subscriptions_;
-  int images_ = 0, rejected_images_ = 0, reports_ = 0;
+  int images_ = 0, rejected_images_ = 0, images_without_pose_ = 0, reports_ = 0;
 };
 
 // The `node` subcommand: its options on `app`, and running it with the remaining arguments

@@ -119,6 +119,7 @@ TEST_F(VictimNodeTest, CorruptImagesAndImagesWithoutAPoseAreSkipped) {
   Pose(0, 0, 0, 1'000'000'000);
   node_->OnImage(ImageOf(scene.rgb, 5'000'000'000));  // pose 4 s older than the image
   EXPECT_EQ(node_->images(), 4);
+  EXPECT_EQ(node_->images_without_pose(), 2);
   EXPECT_TRUE(node_->tracker().victims().empty());
   EXPECT_EQ(node_->reports(), 0);
 }
