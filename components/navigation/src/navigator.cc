@@ -84,6 +84,7 @@ void Navigator::SwitchTo(Mode mode) {
   if (mode == Mode::kEmergencyStop && mode_ != Mode::kEmergencyStop) mode_before_stop_ = mode_;
   mode_ = mode;
   progress_.clear();  // a new task gets a fresh stuck window
+  goal_planned_ = false;
 }
 
 void Navigator::HandleOrder(const Order& order) {
@@ -214,12 +215,22 @@ NavigationOutput Navigator::Update(double time_s) {
       output.new_repeller = here;
       last_repeller_time_ = time_s;
     }
-    // No progress over the window: drop a repeller and turn towards the most open side.
-    if (mode_ != Mode::kStuck && progress_.size() >= 2 &&
+    // No progress over the window: drop a repeller. The first time on the way to a goal or
+    // waypoint, plan the rest of the way on the grid: the straight attraction led into this
+    // pocket and would lead back into it. Otherwise turn towards the most open side a while.
+    const bool stalled =
+        mode_ != Mode::kStuck && progress_.size() >= 2 &&
         progress_.back().first - progress_.front().first >= options_.stuck_window_s &&
-        (progress_.back().second - progress_.front().second).norm() < options_.stuck_distance_m) {
+        (progress_.back().second - progress_.front().second).norm() < options_.stuck_distance_m;
+    if (stalled) {
       repellers_.push_back(here);
       output.new_repeller = here;
+    }
+    if (stalled && (mode_ == Mode::kGoal || mode_ == Mode::kPath) && grid_ && !goal_planned_) {
+      goal_planned_ = true;
+      goal_planned_s_ = -1e9;
+      progress_.clear();
+    } else if (stalled) {
       double best_free = -1;
       for (const Vec2& point : scan_points_) {
         if (point.norm() > best_free) {
@@ -337,6 +348,35 @@ std::optional<Vec2> Navigator::PlannedExploration(double time_s) {
   return Vec2(towards.normalized());
 }
 
+std::optional<Vec2> Navigator::PlannedTowards(const Vec2& target, double time_s) {
+  const ExplorationPlanOptions& plan = options_.exploration;
+  const Vec2 here = pose_->position;
+  if (time_s - goal_planned_s_ >= plan.replan_period_s) {
+    goal_planned_s_ = time_s;
+    // Through unknown cells too: the target is often behind what trapped the robot. To the
+    // cells within goal tolerance of it; if none is reachable (it is inside an obstacle), to
+    // the reachable cell nearest it.
+    const double inf = std::numeric_limits<double>::infinity();
+    auto at_target = [&](int cell) {
+      return (grid_->Centre(cell) - target).norm() <= options_.goal_tolerance_m ? 0.0 : inf;
+    };
+    auto remaining = [&](int cell) {
+      return grid_->Blocked(cell) ? inf : (grid_->Centre(cell) - target).norm();
+    };
+    double length = 0;
+    if (PlanToCheapest(*grid_, here, at_target, plan.near_cost, &planner_scratch_, &goal_path_,
+                       &length, /*through_unknown=*/true) < 0 &&
+        PlanToCheapest(*grid_, here, remaining, plan.near_cost, &planner_scratch_, &goal_path_,
+                       &length, /*through_unknown=*/true) < 0) {
+      goal_path_.clear();
+    }
+  }
+  if (goal_path_.empty()) return std::nullopt;
+  const Vec2 towards = LookaheadPoint(goal_path_, here, plan.lookahead_m) - here;
+  if (towards.norm() < 1e-6) return std::nullopt;
+  return Vec2(towards.normalized());
+}
+
 NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) {
   FieldInputs inputs;
   inputs.pose = *pose_;
@@ -358,7 +398,13 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
   } else if (mode_ == Mode::kStuck) {
     inputs.goal = pose_->position + 2.0 * Vec2(std::cos(escape_turn_), std::sin(escape_turn_));
   }
-  if (target) inputs.goal = target;
+  if (target) {
+    inputs.goal = target;
+    // Planned: the same pull, turned along the path.
+    if (goal_planned_ && grid_ && (planned = PlannedTowards(*target, time_s))) {
+      inputs.goal = pose_->position + *planned * (*target - pose_->position).norm();
+    }
+  }
   output.forces = ComputeForces(inputs, options_.field);
   const Vec2 repulsion = output.forces.walls + output.forces.repellers;
   if (planned && repulsion.norm() > options_.exploration.path_repulsion_max) {

@@ -137,7 +137,8 @@ int PlanToNearest(const OccupancyGrid& grid, const Vec2& start,
 
 int PlanToCheapest(const OccupancyGrid& grid, const Vec2& start,
                    const std::function<double(int index)>& extra_cost_m, double near_cost,
-                   PlannerScratch* scratch, std::vector<Vec2>* path, double* path_length_m) {
+                   PlannerScratch* scratch, std::vector<Vec2>* path, double* path_length_m,
+                   bool through_unknown) {
   path->clear();
   int sx, sy;
   if (!grid.CellOf(start, &sx, &sy)) return -1;
@@ -183,7 +184,8 @@ int PlanToCheapest(const OccupancyGrid& grid, const Vec2& start,
         const int nx = x + dx, ny = y + dy;
         if (!grid.Inside(nx, ny)) continue;
         const int neighbour = grid.Index(nx, ny);
-        if (!grid.Free(neighbour)) continue;  // unknown and occupied cells are not planned on
+        // Occupied cells are never planned on, unknown ones only if asked.
+        if (!grid.Free(neighbour) && (grid.Known(neighbour) || !through_unknown)) continue;
         float step = (dx != 0 && dy != 0) ? 1.4142f : 1.0f;
         if (grid.Near(neighbour)) step += static_cast<float>(near_cost);
         if (grid.Blocked(neighbour)) step += 50.0f;

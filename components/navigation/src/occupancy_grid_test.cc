@@ -163,6 +163,33 @@ TEST(PlanToCheapestTest, AnExtraCostMakesAFartherTargetWinAndTheLengthIsThePaths
   EXPECT_EQ(PlanToCheapest(grid, Vec2(0, 0), targets(0.5), 3.0, &scratch, &path, &length), behind);
 }
 
+TEST(OccupancyGridTest, PlansThroughUnknownCellsOnlyWhenAskedAndNeverThroughWalls) {
+  OccupancyGrid grid(SmallGrid());
+  // Seen from the origin: a wall along y = 1 with a 2 m gap; nothing behind it is known.
+  for (int i = 0; i < 3; ++i) {
+    grid.AddScan(Pose2{}, -M_PI, M_PI / 180, WallWithGapScan(Vec2(0, 0), 2.0), 20.0);
+  }
+  // A target behind the wall, off the gap: unknown, so reachable only through unknown cells.
+  const int target = CellAt(grid, 4.05, 3.05);
+  ASSERT_FALSE(grid.Known(target));
+  auto is_target = [&](int cell) { return cell == target; };
+  PlannerScratch scratch;
+  std::vector<Vec2> path;
+  double length = 0;
+  EXPECT_EQ(PlanToNearest(grid, Vec2(0, 0), is_target, 3.0, &scratch, &path, &length), -1);
+  auto just_target = [&](int cell) {
+    return cell == target ? 0.0 : std::numeric_limits<double>::infinity();
+  };
+  ASSERT_EQ(PlanToCheapest(grid, Vec2(0, 0), just_target, 3.0, &scratch, &path, &length,
+                           /*through_unknown=*/true),
+            target);
+  // Out through the gap, not across the wall: the path crosses y = 1 within it.
+  for (size_t i = 1; i < path.size(); ++i) {
+    if (path[i - 1].y() < 1.0 && path[i].y() >= 1.0) EXPECT_LT(std::abs(path[i].x()), 1.0);
+  }
+  EXPECT_GT(length, (Vec2(4.05, 3.05)).norm());
+}
+
 TEST(LookaheadPointTest, TheFirstPointFarEnoughAfterTheNearest) {
   const std::vector<Vec2> path = {Vec2(0, 0), Vec2(1, 0), Vec2(2, 0), Vec2(3, 0)};
   EXPECT_EQ(LookaheadPoint(path, Vec2(1.1, 0.1), 0.8), Vec2(2, 0));

@@ -161,6 +161,9 @@ class Navigator {
   NavigationOutput FollowField(NavigationOutput output, double time_s);
   // Force 4's direction along the planned path (ExplorationPlanOptions); nullopt: no path.
   std::optional<Vec2> PlannedExploration(double time_s);
+  // The direction along a path planned on the grid, through unknown cells too, towards
+  // `target` (replanned every replan_period_s); nullopt: no path.
+  std::optional<Vec2> PlannedTowards(const Vec2& target, double time_s);
   std::vector<Vec2> ObstaclePoints() const;  // live scan, map frame, one per sector
   // Probable or definite, and no teammate already stopped at it.
   bool Attracts(const Victim& victim) const;
@@ -186,6 +189,11 @@ class Navigator {
   std::optional<Vec2> explore_target_;
   double explore_planned_s_ = -1e9, explore_progress_s_ = 0, explore_length_m_ = 0;
   std::vector<Vec2> explore_blacklist_;
+  // Set once the field stalls on the way to the current goal or waypoint: from then on the
+  // goal attracts along a planned path (PlannedTowards), not in a straight line.
+  bool goal_planned_ = false;
+  std::vector<Vec2> goal_path_;
+  double goal_planned_s_ = -1e9;
   std::optional<Vec2> goal_;
   std::vector<Vec2> path_;
   size_t next_waypoint_ = 0;

@@ -83,10 +83,13 @@ int PlanToNearest(const OccupancyGrid& grid, const Vec2& start,
 
 // The same search for the cell with the least path length plus `extra_cost_m(index)` (m, >= 0;
 // infinite: not a target), e.g. a cost for turning to a target behind. It stops as soon as no
-// farther cell can do better. `path_length_m` is the path's alone, without the extra.
+// farther cell can do better. `path_length_m` is the path's alone, without the extra. With
+// `through_unknown` unknown cells are planned on as if free (navfn's allow_unknown): the way to
+// a goal the robot has not seen yet.
 int PlanToCheapest(const OccupancyGrid& grid, const Vec2& start,
                    const std::function<double(int index)>& extra_cost_m, double near_cost,
-                   PlannerScratch* scratch, std::vector<Vec2>* path, double* path_length_m);
+                   PlannerScratch* scratch, std::vector<Vec2>* path, double* path_length_m,
+                   bool through_unknown = false);
 
 // Pure pursuit's target: the first path point at least `lookahead_m` from `position`, after
 // the path point nearest to it; the path's end if none is that far.
