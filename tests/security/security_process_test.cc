@@ -1,5 +1,5 @@
 // DDS Security with real processes (docs/SECURITY.md): a keystore made by `saviour keystore`,
-// dds_peer and the simulator as team members or intruders. Domains 33-40 and 42-44 only.
+// dds_peer and the simulator as team members or intruders. Domains 33-40, 42-44 and 227.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -345,6 +345,9 @@ TEST_F(SecurityProcessTest, MixedVendorLinksWorkOnlyWhenCycloneBeginsTheHandshak
 // component's enclave and runs the simulator, SLAM, victim detection and navigation secured.
 // A plain participant in robot1's domain meanwhile sees none of its topics. Run on each vendor
 // alone: an all-Cyclone secured mission is the workaround for the mixed-vendor limit above.
+// The mission runs until navigation is seen driving on a SLAM pose, then is stopped: every
+// component authenticates with every other it talks to, which takes seconds on a loaded
+// machine, so a fixed mission length would race the handshakes.
 TEST_F(SecurityProcessTest, ASecuredMissionRunsAndHidesItsTopicsFromPlainParticipants) {
   for (const std::string vendor : {"fastdds", "cyclonedds"}) {
     SCOPED_TRACE(vendor);
@@ -353,26 +356,53 @@ TEST_F(SecurityProcessTest, ASecuredMissionRunsAndHidesItsTopicsFromPlainPartici
     Subprocess launch({kSaviour, "launch",
                        std::string(SAVIOUR_SOURCE_DIR) + "/launch_configs/mission.yaml",
                        "robots:=1", "world:=" + kWorlds + "/test_room.yaml", "start_robot1:=2 4 0",
-                       "domain_base:=42", "duration:=40", "real_time_factor:=2", "secure:=true",
-                       "keystore:=" + keystore, "robot_dds:=" + vendor, "station_dds:=" + vendor,
-                       "--run-dir", run_dir});
+                       "domain_base:=42", "air_domain:=227", "duration:=0", "real_time_factor:=2",
+                       "secure:=true", "keystore:=" + keystore, "robot_dds:=" + vendor,
+                       "station_dds:=" + vendor, "--run-dir", run_dir});
     ASSERT_TRUE(launch.WaitForOutput("started robot1/navigation", 120s))
         << launch.out() << launch.err();
     EXPECT_NE(launch.out().find("[launch] created keystore " + keystore), std::string::npos);
     // A team member joins: an operator identity issued from the mission's keystore.
     Run({kSaviour, "keystore", "add", keystore, "/station/operator"});
+    const std::vector<std::string> member = {"/usr/bin/env", "SAVIOUR_KEYSTORE=" + keystore,
+                                             "SAVIOUR_ENCLAVE=/station/operator", kSaviour};
+    auto as_member = [&](std::vector<std::string> args) {
+      args.insert(args.begin(), member.begin(), member.end());
+      return args;
+    };
+    auto echo = [&](const char* topic, int count) {
+      return RunProcess(as_member({"topic", "echo", topic, "--domain", "43", "--dds", vendor,
+                                   "--count", std::to_string(count), "--json", "--timeout", "20"}),
+                        60s);
+    };
+    // Navigation has a pose once its status stops saying "no SLAM pose yet" (health 0), and
+    // drives once cmd_vel flows.
+    bool driving = false;
+    std::string seen;
+    for (int attempt = 0; attempt < 8 && !driving; ++attempt) {
+      auto status = echo("/robot1/status", 1);
+      seen = status.out + status.err;
+      if (status.exit_code != 0 || status.out.empty()) continue;
+      if (nlohmann::json::parse(status.out.substr(0, status.out.find('\n')))["health"] != 0) {
+        std::this_thread::sleep_for(2s);
+        continue;
+      }
+      auto commands = echo("/robot1/cmd_vel", 5);
+      seen = commands.out + commands.err;
+      driving = commands.exit_code == 0;
+    }
+    EXPECT_TRUE(driving) << "navigation never drove on a SLAM pose; last seen: " << seen;
     auto plain = RunProcess(
         {kSaviour, "topic", "list", "--domain", "43", "--dds", vendor, "--wait", "6"}, 60s);
-    auto member = RunProcess(
-        {"/usr/bin/env", "SAVIOUR_KEYSTORE=" + keystore, "SAVIOUR_ENCLAVE=/station/operator",
-         kSaviour, "topic", "list", "--domain", "43", "--dds", vendor, "--wait", "5"},
-        60s);
+    auto listed = RunProcess(
+        as_member({"topic", "list", "--domain", "43", "--dds", vendor, "--wait", "5"}), 60s);
+    launch.Signal(SIGINT);
     // components.json says which component failed; without it the launcher itself did.
-    ASSERT_EQ(launch.Wait(240s), 0) << launch.out() << launch.err()
+    ASSERT_EQ(launch.Wait(120s), 0) << launch.out() << launch.err()
                                     << "\ncomponents.json: " << Read(run_dir + "/components.json");
     EXPECT_EQ(plain.out.find("/robot1/scan"), std::string::npos) << plain.out;
-    EXPECT_NE(member.out.find("/robot1/scan"), std::string::npos) << member.out << member.err;
-    EXPECT_NE(launch.out().find("required component sim exited with code 0"), std::string::npos);
+    EXPECT_NE(listed.out.find("/robot1/scan"), std::string::npos) << listed.out << listed.err;
+    EXPECT_NE(launch.out().find("sim exited with code 0"), std::string::npos) << launch.out();
     EXPECT_EQ(launch.out().find("DDS Security refused"), std::string::npos) << launch.out();
     const std::string navigation = Read(run_dir + "/robot1.navigation.log");
     EXPECT_EQ(navigation.find("poses 0,"), std::string::npos) << navigation;
