@@ -41,25 +41,34 @@ RefineResult PoseRefiner::Refine(const std::vector<ScanPoint>& points,
       const Eigen::Vector2d p = rp + trans;
       const Eigen::Vector2d d = rot * sp.direction;
       const bool has_dir = sp.direction.squaredNorm() > 0.25;
-      double best = gate;
-      int best_id = -1;
+      // The nearest segment facing the sensor: of a wall seen from both sides only the face
+      // towards the sensor can have returned the beam (segments face their observer,
+      // LineExtraction::segments). A face turned away stands in only when none faces the
+      // sensor and the point is within behind_face_m of it: a wall that thin is one line.
+      double best = gate, behind_best = std::min(gate, o.behind_face_m);
+      int best_id = -1, behind_id = -1;
       for (int id : reference.Near(p)) {
         const Segment& s = segs[id];
         const Eigen::Vector2d& u = reference.direction(id);
         if (has_dir && std::abs(u.x() * d.y() - u.y() * d.x()) > sin_tol) continue;
-        // Only the face towards the sensor can have returned the beam (segments face their
-        // observer, LineExtraction::segments).
         const Eigen::Vector2d as = trans - s.start;
-        if (u.x() * as.y() - u.y() * as.x() <= 0) continue;
         const Eigen::Vector2d ap = p - s.start;
         const double t = ap.dot(u);
         if (t < -o.overlap_margin_m || t > reference.length(id) + o.overlap_margin_m) continue;
         const double dist = std::abs(u.x() * ap.y() - u.y() * ap.x());
+        if (u.x() * as.y() - u.y() * as.x() <= 0) {
+          if (dist < behind_best) {
+            behind_best = dist;
+            behind_id = id;
+          }
+          continue;
+        }
         if (dist < best) {
           best = dist;
           best_id = id;
         }
       }
+      if (best_id < 0) best_id = behind_id;
       if (best_id < 0) continue;
       const Segment& s = segs[best_id];
       const Eigen::Vector2d n(-reference.direction(best_id).y(), reference.direction(best_id).x());

@@ -76,6 +76,7 @@ std::vector<Field> Fields(SegmentSlamOptions* o) {
       n("refiner.final_distance_m", &o->refiner.final_distance_m),
       n("refiner.initial_distance_m", &o->refiner.initial_distance_m),
       n("refiner.huber_m", &o->refiner.huber_m),
+      n("refiner.behind_face_m", &o->refiner.behind_face_m),
       n("refiner.off_segment_weight", &o->refiner.off_segment_weight),
       n("refiner.range_weight_scale_m", &o->refiner.range_weight_scale_m),
       n("refiner.angle_tolerance_deg", &o->refiner.angle_tolerance_deg),

@@ -20,6 +20,9 @@ struct PoseRefinerOptions {
   double final_distance_m = 0.10;    // association gate, shrinks to this
   double angle_tolerance_deg = 8.0;  // point's own segment vs reference segment direction
   double overlap_margin_m = 0.3;     // a point may project this far beyond a segment's end
+  // Beams match the faces turned towards the sensor; one turned away only if none is within
+  // the gate and the point is this close to it (the faces of so thin a wall are one line).
+  double behind_face_m = 0.03;
   double huber_m = 0.03;
   // An eigen-direction of the normal matrix weaker than this fraction of the strongest is
   // treated as unobservable and not updated.
