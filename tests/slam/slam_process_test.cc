@@ -7,6 +7,7 @@
 #include <csignal>
 #include <nlohmann/json.hpp>
 
+#include "saviour/simulator/segment_index.h"
 #include "saviour/simulator/world_file.h"
 #include "subprocess.h"
 
@@ -31,6 +32,7 @@ const char* const kRoute = "5,15 12,15 12,9 10,5 14,5 12,9 12,15 20,15";
 // Segments mostly off the walls are listed in `off`.
 double FractionOnWalls(const nlohmann::json& segments, const saviour::simulator::World& world,
                        double tolerance_m, double* total_m, std::string* off) {
+  const saviour::simulator::SegmentIndex walls(world.segments, 1.0, world.wall_thickness_m);
   double on = 0.0, total = 0.0;
   for (const auto& s : segments) {
     double segment_on = 0.0;
@@ -40,12 +42,7 @@ double FractionOnWalls(const nlohmann::json& segments, const saviour::simulator:
     const int samples = std::max(1, static_cast<int>(std::ceil(length / 0.01)));
     for (int i = 0; i < samples; ++i) {
       const saviour::simulator::Vec2 p = a + (b - a) * ((i + 0.5) / samples);
-      double nearest = 1e9;
-      for (const auto& w : world.segments) {
-        nearest = std::min(nearest, saviour::simulator::PointWallDistance(
-                                        p, w.segment, world.wall_thickness_m / 2));
-      }
-      if (nearest <= tolerance_m) segment_on += length / samples;
+      if (walls.Clearance(p, 2 * tolerance_m) <= tolerance_m) segment_on += length / samples;
     }
     if (segment_on < 0.9 * length) {
       *off += "  " + s.dump() + ": " + std::to_string(length) + " m, " +

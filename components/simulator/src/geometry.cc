@@ -99,27 +99,29 @@ struct WallBox {
   double half_length, half_width;
 };
 
-WallBox BoxOf(const Segment& segment, double half_thickness_m) {
-  const Vec2 edge = segment.b - segment.a;
+WallBox BoxOf(const WallShape& wall) {
+  const Segment& s = wall.segment;
+  const Vec2 edge = s.b - s.a;
   const double length = edge.norm();
-  return {(segment.a + segment.b) / 2, length > 0 ? Vec2(edge / length) : Vec2(1, 0),
-          length / 2 + half_thickness_m, half_thickness_m};
+  const Vec2 along = length > 0 ? Vec2(edge / length) : Vec2(1, 0);
+  const Vec2 a = s.a - along * wall.extend_a_m, b = s.b + along * wall.extend_b_m;
+  return {(a + b) / 2, along, (b - a).norm() / 2, wall.half_thickness_m};
 }
 
 }  // namespace
 
 std::optional<double> RayWallDistance(const Vec2& origin, const Vec2& direction,
-                                      const Segment& segment, double half_thickness_m) {
-  if (half_thickness_m <= 0) {
-    return RaySegmentDistance(origin, direction, segment);
+                                      const WallShape& wall) {
+  if (wall.half_thickness_m <= 0) {
+    return RaySegmentDistance(origin, direction, wall.segment);
   }
-  if (PointWallDistance(origin, segment, half_thickness_m) == 0) {
+  if (PointWallDistance(origin, wall) == 0) {
     return 0.0;
   }
   // From outside, the first contact is on one of the rectangle's four sides.
-  const WallBox box = BoxOf(segment, half_thickness_m);
-  const Vec2 u = box.along * box.half_length,
-             v = Vec2(-box.along.y(), box.along.x()) * box.half_width;
+  const WallBox box = BoxOf(wall);
+  const Vec2 u = box.along * box.half_length;
+  const Vec2 v = Vec2(-box.along.y(), box.along.x()) * box.half_width;
   const Vec2 corners[4] = {box.centre - u - v, box.centre + u - v, box.centre + u + v,
                            box.centre - u + v};
   std::optional<double> best;
@@ -132,11 +134,11 @@ std::optional<double> RayWallDistance(const Vec2& origin, const Vec2& direction,
   return best;
 }
 
-double PointWallDistance(const Vec2& point, const Segment& segment, double half_thickness_m) {
-  if (half_thickness_m <= 0) {
-    return PointSegmentDistance(point, segment);
+double PointWallDistance(const Vec2& point, const WallShape& wall) {
+  if (wall.half_thickness_m <= 0) {
+    return PointSegmentDistance(point, wall.segment);
   }
-  const WallBox box = BoxOf(segment, half_thickness_m);
+  const WallBox box = BoxOf(wall);
   const Vec2 d = point - box.centre;
   const double along = std::abs(d.dot(box.along)) - box.half_length;
   const double across = std::abs(Cross(box.along, d)) - box.half_width;

@@ -38,26 +38,31 @@ TEST(GeometryTest, RayCircle) {
 }
 
 TEST(GeometryTest, RayWallMeetsTheFlankTheEndAndItsInside) {
-  const Segment wall{{2, -1}, {2, 1}};  // 0.2 m thick around x = 2, ends at y = -1.1 and 1.1
-  EXPECT_NEAR(*RayWallDistance({0, 0}, {1, 0}, wall, 0.1), 1.9, 1e-12);
-  // Along the wall's line, where a bare segment is invisible, its square end answers.
-  EXPECT_FALSE(RaySegmentDistance({2, -3}, {0, 1}, wall).has_value());
-  EXPECT_NEAR(*RayWallDistance({2, -3}, {0, 1}, wall, 0.1), 1.9, 1e-12);
-  // The end extends the wall by half its thickness, no more.
-  EXPECT_NEAR(*RayWallDistance({0, 1.05}, {1, 0}, wall, 0.1), 1.9, 1e-12);
-  EXPECT_FALSE(RayWallDistance({0, 1.15}, {1, 0}, wall, 0.1).has_value());
-  EXPECT_EQ(*RayWallDistance({2.05, 0}, {1, 0}, wall, 0.1), 0.0);  // starts in the wall
-  EXPECT_FALSE(RayWallDistance({0, 0}, {-1, 0}, wall, 0.1).has_value());
-  EXPECT_EQ(RayWallDistance({0, 0}, {1, 0}, wall, 0), RaySegmentDistance({0, 0}, {1, 0}, wall));
+  const Segment line{{2, -1}, {2, 1}};
+  const WallShape wall{line, 0.1, 0.1, 0.1};  // 0.2 m thick round x = 2, ends at y = -1.1, 1.1
+  EXPECT_NEAR(*RayWallDistance({0, 0}, {1, 0}, wall), 1.9, 1e-12);
+  // Along the wall's line, where a bare segment is invisible, its end answers.
+  EXPECT_FALSE(RaySegmentDistance({2, -3}, {0, 1}, line).has_value());
+  EXPECT_NEAR(*RayWallDistance({2, -3}, {0, 1}, wall), 1.9, 1e-12);
+  EXPECT_NEAR(*RayWallDistance({2, -3}, {0, 1}, WallShape{line, 0.1, 0, 0.1}), 2.0, 1e-12);
+  // The end reaches as far as it is extended, no further.
+  EXPECT_NEAR(*RayWallDistance({0, 1.05}, {1, 0}, wall), 1.9, 1e-12);
+  EXPECT_FALSE(RayWallDistance({0, 1.15}, {1, 0}, wall).has_value());
+  EXPECT_FALSE(RayWallDistance({0, 1.05}, {1, 0}, WallShape{line, 0.1, 0.1, 0}).has_value());
+  EXPECT_EQ(*RayWallDistance({2.05, 0}, {1, 0}, wall), 0.0);  // starts in the wall
+  EXPECT_FALSE(RayWallDistance({0, 0}, {-1, 0}, wall).has_value());
+  EXPECT_EQ(RayWallDistance({0, 0}, {1, 0}, WallShape{line}),
+            RaySegmentDistance({0, 0}, {1, 0}, line));
 }
 
 TEST(GeometryTest, PointWallDistanceIsToTheRectanglesSurface) {
-  const Segment wall{{2, -1}, {2, 1}};
-  EXPECT_NEAR(PointWallDistance({1, 0}, wall, 0.1), 0.9, 1e-12);
-  EXPECT_NEAR(PointWallDistance({2, 1.5}, wall, 0.1), 0.4, 1e-12);
-  EXPECT_NEAR(PointWallDistance({2.5, 1.5}, wall, 0.1), std::hypot(0.4, 0.4), 1e-12);
-  EXPECT_EQ(PointWallDistance({2.05, 1.05}, wall, 0.1), 0.0);
-  EXPECT_NEAR(PointWallDistance({3, 0.5}, wall, 0), 1.0, 1e-12);
+  const WallShape wall{{{2, -1}, {2, 1}}, 0.1, 0.1, 0.1};
+  EXPECT_NEAR(PointWallDistance({1, 0}, wall), 0.9, 1e-12);
+  EXPECT_NEAR(PointWallDistance({2, 1.5}, wall), 0.4, 1e-12);
+  EXPECT_NEAR(PointWallDistance({2.5, 1.5}, wall), std::hypot(0.4, 0.4), 1e-12);
+  EXPECT_EQ(PointWallDistance({2.05, 1.05}, wall), 0.0);
+  EXPECT_NEAR(PointWallDistance({2, 1.5}, WallShape{wall.segment, 0.1, 0.1, 0}), 0.5, 1e-12);
+  EXPECT_NEAR(PointWallDistance({3, 0.5}, WallShape{wall.segment}), 1.0, 1e-12);
 }
 
 TEST(GeometryTest, SegmentsIntersectIncludingTouching) {

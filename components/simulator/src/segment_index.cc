@@ -83,6 +83,23 @@ SegmentIndex::SegmentIndex(std::vector<WorldSegment> segments, double cell_size_
     cell_items_.insert(cell_items_.end(), cell.begin(), cell.end());
     cell_start_.push_back(static_cast<uint32_t>(cell_items_.size()));
   }
+
+  // An end another segment touches (a corner, a T, a closed door) reaches half the thickness
+  // further, so the walls close the corner; a free end (a jamb) stops at its point.
+  auto joined = [&](uint32_t i, const Vec2& end) {
+    const int cell = CellY(end.y()) * width_ + CellX(end.x());
+    for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
+      const uint32_t j = cell_items_[k];
+      if (j != i && PointSegmentDistance(end, segments_[j].segment) < 1e-6) return true;
+    }
+    return false;
+  };
+  walls_.reserve(segments_.size());
+  for (uint32_t i = 0; i < segments_.size(); ++i) {
+    const Segment& s = segments_[i].segment;
+    walls_.push_back({s, half_thickness_m_, joined(i, s.a) ? half_thickness_m_ : 0.0,
+                      joined(i, s.b) ? half_thickness_m_ : 0.0});
+  }
 }
 
 int SegmentIndex::CellX(double x) const {
@@ -96,8 +113,7 @@ double SegmentIndex::CastRay(const Vec2& origin, const Vec2& direction, double m
   double best = max_range_m;
   Traverse(origin, origin + direction * max_range_m, [&](int cell, double t_exit) {
     for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-      auto t =
-          RayWallDistance(origin, direction, segments_[cell_items_[k]].segment, half_thickness_m_);
+      auto t = RayWallDistance(origin, direction, walls_[cell_items_[k]]);
       if (t && *t < best) {
         best = *t;
       }
@@ -115,7 +131,7 @@ void SegmentIndex::RayHits(const Vec2& origin, const Vec2& direction, double max
   Traverse(origin, origin + direction * max_range_m, [&](int cell, double) {
     for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
       const uint32_t i = cell_items_[k];
-      auto t = RayWallDistance(origin, direction, segments_[i].segment, half_thickness_m_);
+      auto t = RayWallDistance(origin, direction, walls_[i]);
       if (t && *t < max_range_m) {
         hits->push_back({*t, i});
       }
@@ -143,8 +159,7 @@ double SegmentIndex::Clearance(const Vec2& point, double search_radius_m) const 
     for (int x = x0; x <= x1; ++x) {
       const int cell = y * width_ + x;
       for (uint32_t k = cell_start_[cell]; k < cell_start_[cell + 1]; ++k) {
-        best = std::min(
-            best, PointWallDistance(point, segments_[cell_items_[k]].segment, half_thickness_m_));
+        best = std::min(best, PointWallDistance(point, walls_[cell_items_[k]]));
       }
     }
   }

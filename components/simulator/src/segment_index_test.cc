@@ -32,7 +32,8 @@ TEST(SegmentIndexTest, RaysFromOutsideTheGridStillHit) {
 }
 
 // A random world of 400 short segments, cast at from 5000 random rays, against a loop over
-// every segment; with `thickness_m` the walls are rectangles.
+// every segment; with `thickness_m` the walls are rectangles (random segments never touch, so
+// every end is free).
 void ExpectAgreesWithBruteForce(double thickness_m) {
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> coord(0, 50), unit(-1, 1), angle(-M_PI, M_PI);
@@ -48,11 +49,12 @@ void ExpectAgreesWithBruteForce(double thickness_m) {
     const Vec2 direction(std::cos(a), std::sin(a));
     double expected = 20, clearance = 3;
     for (const auto& s : segments) {
-      auto t = RayWallDistance(origin, direction, s.segment, thickness_m / 2);
+      const WallShape wall{s.segment, thickness_m / 2};
+      auto t = RayWallDistance(origin, direction, wall);
       if (t && *t < expected) {
         expected = *t;
       }
-      clearance = std::min(clearance, PointWallDistance(origin, s.segment, thickness_m / 2));
+      clearance = std::min(clearance, PointWallDistance(origin, wall));
     }
     ASSERT_NEAR(index.CastRay(origin, direction, 20), expected, 1e-9) << "ray " << i;
     ASSERT_NEAR(index.Clearance(origin, 3), clearance, 1e-9) << "point " << i;
@@ -67,8 +69,19 @@ TEST(SegmentIndexTest, AThickWallSeenEndOnReturnsTheRay) {
   // A door jamb: the wall ends at x = 4 and the robot stands on its line.
   const SegmentIndex thin({{{{4, 0}, {10, 0}}}}), thick({{{{4, 0}, {10, 0}}}}, 1.0, 0.1);
   EXPECT_NEAR(thin.CastRay({1, 0}, {1, 0}, 20), 20.0, 1e-12);
-  EXPECT_NEAR(thick.CastRay({1, 0}, {1, 0}, 20), 2.95, 1e-12);
+  EXPECT_NEAR(thick.CastRay({1, 0}, {1, 0}, 20), 3.0, 1e-12);    // a free end: no further
   EXPECT_NEAR(thick.CastRay({5, 3}, {0, -1}, 20), 2.95, 1e-12);  // the flank, 5 cm off the line
+}
+
+TEST(SegmentIndexTest, JoinedWallsCloseTheirCornerAndFreeEndsKeepTheOpening) {
+  // A corner at (4, 0), and a second wall from (5, 0) leaving a 1 m opening next to it.
+  const SegmentIndex index({{{{0, 0}, {4, 0}}}, {{{4, 0}, {4, 3}}}, {{{5, 0}, {9, 0}}}}, 1.0, 0.1);
+  // Just outside the corner, in the square neither wall's line reaches: filled.
+  EXPECT_NEAR(index.CastRay({4.5, -0.03}, {-1, 0}, 20), 0.45, 1e-12);
+  EXPECT_EQ(index.Clearance({4.03, -0.03}, 1), 0.0);
+  // The opening between the corner's wall face (x = 4.05) and the free end at x = 5.
+  EXPECT_NEAR(index.CastRay({4.5, 0}, {1, 0}, 20), 0.5, 1e-12);
+  EXPECT_NEAR(index.CastRay({4.5, 0}, {-1, 0}, 20), 0.45, 1e-12);
 }
 
 TEST(SegmentIndexTest, CountsEachCrossedSegmentOnce) {

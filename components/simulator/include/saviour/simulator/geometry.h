@@ -45,17 +45,24 @@ std::optional<double> RaySegmentDistance(const Vec2& origin, const Vec2& directi
 std::optional<double> RayCircleDistance(const Vec2& origin, const Vec2& direction,
                                         const Circle& circle);
 
-// A wall of thickness 2 half_thickness_m around `segment`, with square ends that extend it by
-// half its thickness (as a thick stroke is drawn, so walls meeting at a corner close it): a
-// rectangle. Radius 0 is the bare segment.
+// A wall of thickness 2 half_thickness_m around `segment`: a rectangle, reaching extend_a_m
+// beyond a and extend_b_m beyond b (half the thickness where another wall joins, so corners
+// close; 0 at a free end, a door jamb, so the opening keeps its width). Half thickness 0 is
+// the bare segment.
+struct WallShape {
+  Segment segment;
+  double half_thickness_m = 0;
+  double extend_a_m = 0;
+  double extend_b_m = 0;
+};
 
 // As RaySegmentDistance, for that rectangle; a ray starting inside it hits at t = 0. A ray along
 // the segment's line meets the wall's end.
 std::optional<double> RayWallDistance(const Vec2& origin, const Vec2& direction,
-                                      const Segment& segment, double half_thickness_m);
+                                      const WallShape& wall);
 
 // Distance from `point` to that rectangle's surface, 0 inside it.
-double PointWallDistance(const Vec2& point, const Segment& segment, double half_thickness_m);
+double PointWallDistance(const Vec2& point, const WallShape& wall);
 
 // True iff the closed segments p and q share a point (touching counts).
 bool SegmentsIntersect(const Segment& p, const Segment& q);

@@ -18,8 +18,9 @@ namespace saviour::simulator {
 class SegmentIndex {
  public:
   // Indexes `segments` in square cells of `cell_size_m` (> 0). Rays and clearances see every
-  // segment as a wall `thickness_m` (>= 0) thick around it with square ends (RayWallDistance);
-  // the radio's crossings count the bare segments.
+  // segment as a wall `thickness_m` (>= 0) thick around it (WallShape): its ends reach half
+  // the thickness beyond an end another segment touches, and stop at a free one. The radio's
+  // crossings count the bare segments.
   explicit SegmentIndex(std::vector<WorldSegment> segments, double cell_size_m = 1.0,
                         double thickness_m = 0);
 
@@ -56,6 +57,7 @@ class SegmentIndex {
   int CellY(double y) const;
 
   std::vector<WorldSegment> segments_;
+  std::vector<WallShape> walls_;  // per segment
   double cell_size_m_;
   double half_thickness_m_;
   Vec2 origin_{0, 0};
