@@ -67,9 +67,9 @@ struct ExplorationPlanOptions {
   double turn_cost_m_per_rad = 2.0;
   // And this much more for a cell inside the map: an uncleared cell at its edge clears it and
   // shows new ground on the way, one inside clears only itself. 0: every uncleared cell alike.
-  // Off by default: 6 explores far faster in the benchmark (docs/PERFORMANCE.md), but with it
-  // the real-process two-robot scenarios had a contact in 1 of 4 CI runs.
-  double interior_cost_m = 0.0;
+  // 3 leads the frontier baseline at 10 minutes in every benchmark case; 0 is faster in the
+  // office's first minutes, 6 in the collapsed building's (docs/PERFORMANCE.md).
+  double interior_cost_m = 3.0;
   // A cell is at the edge when at least this fraction of the grid cells within
   // frontier_radius_m (a square) is unknown: the unknown cells between diverging beams far
   // from the scanner, or behind a wall the target keeps its inflation distance from, are
