@@ -111,7 +111,8 @@ struct NavigatorOptions {
   double blocked_fraction = 0.25;
   double blocked_step_rad = 0.17453292519943295;  // 10 degrees
   // Occupied cells of the exploration grid this close (in x and y) join the live scan in the
-  // safety layer: a zero-thickness wall seen edge-on, a door jamb, gives the laser no return.
+  // safety layer: something thin seen edge-on (a bare-line wall's end in a world without
+  // wall_thickness_m) gives the laser few returns or none.
   // 0: the live scan only.
   double safety_memory_m = 1.2;
 };

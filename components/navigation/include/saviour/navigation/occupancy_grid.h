@@ -44,8 +44,8 @@ class OccupancyGrid {
   bool Near(int index) const { return near_[index] > 0; }
   // Appends, in the frame of `pose` (x forward), the point nearest to the pose of every
   // occupied cell within radius_m of it in x and y (a square): the remembered obstacles a safety
-  // check should see beside the live scan (a zero-thickness wall seen edge-on gives the laser no
-  // return).
+  // check should see beside the live scan (something thin seen edge-on gives the laser few
+  // returns or none).
   void AppendOccupiedNear(const Pose2& pose, double radius_m, std::vector<Vec2>* points) const;
   // Whether at least `fraction` of the cells within radius_m of cell `index` in x and y (a
   // square) are unknown; cells outside the grid count as unknown. Stops counting once they are.
