@@ -293,6 +293,37 @@ TEST(NavigatorTest, ExploringThroughADoorItFitsThePlannedPathOutweighsTheJambs) 
   EXPECT_LT(paper.forces.Total().y(), 0);
 }
 
+// A goal behind the closed side of a pocket: the straight pull holds the robot in it. After
+// the first stall the goal pulls along a path planned on the grid, through the unknown space
+// behind the robot, out of the pocket's open side; the order stays a GOAL.
+TEST(NavigatorTest, AStalledGoalIsPlannedAroundThePocket) {
+  const std::vector<Segment2> pocket = {{Vec2(-3, 1.5), Vec2(1, 1.5)},
+                                        {Vec2(1, 1.5), Vec2(1, -1.5)},
+                                        {Vec2(1, -1.5), Vec2(-3, -1.5)}};
+  const Pose2 pose{Vec2(0, 0), 0};
+  NavigatorOptions options = Options(Mode::kGoal);
+  Navigator navigator(options);
+  Order order;
+  order.kind = Order::Kind::kGoal;
+  order.goal = Vec2(5, 0);
+  navigator.HandleOrder(order);
+  NavigationOutput out;
+  double t = 0;
+  for (; t < 0.5; t += 0.1) {
+    navigator.SetPose(pose, t);
+    navigator.SetScan(-M_PI / 2, M_PI / 180, CastScan(pose, pocket), 20.0);
+    out = navigator.Update(t);
+  }
+  EXPECT_GT(out.forces.goal.x(), 0);                  // straight at the goal, into the closed side
+  for (; t < options.stuck_window_s + 2; t += 0.1) {  // it never moves
+    navigator.SetPose(pose, t);
+    navigator.SetScan(-M_PI / 2, M_PI / 180, CastScan(pose, pocket), 20.0);
+    out = navigator.Update(t);
+  }
+  EXPECT_EQ(out.mode, Mode::kGoal);
+  EXPECT_LT(out.forces.goal.x(), 0);  // out through the open side first
+}
+
 TEST(NavigatorTest, WithoutAPoseItCommandsNothing) {
   Navigator navigator(Options(Mode::kExplore));
   Scan(&navigator, 2);
