@@ -351,8 +351,9 @@ std::optional<Vec2> Navigator::PlannedExploration(double time_s) {
 std::optional<Vec2> Navigator::PlannedTowards(const Vec2& target, double time_s) {
   const ExplorationPlanOptions& plan = options_.exploration;
   const Vec2 here = pose_->position;
-  if (time_s - goal_planned_s_ >= plan.replan_period_s) {
+  if (time_s - goal_planned_s_ >= plan.replan_period_s || target != goal_path_target_) {
     goal_planned_s_ = time_s;
+    goal_path_target_ = target;
     // Through unknown cells too: the target is often behind what trapped the robot. To the
     // cells within goal tolerance of it; if none is reachable (it is inside an obstacle), to
     // the reachable cell nearest it.

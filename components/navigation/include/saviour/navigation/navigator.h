@@ -194,6 +194,7 @@ class Navigator {
   // goal attracts along a planned path (PlannedTowards), not in a straight line.
   bool goal_planned_ = false;
   std::vector<Vec2> goal_path_;
+  Vec2 goal_path_target_ = Vec2::Zero();  // what goal_path_ leads to: a new waypoint replans
   double goal_planned_s_ = -1e9;
   std::optional<Vec2> goal_;
   std::vector<Vec2> path_;
