@@ -23,6 +23,11 @@ std::vector<std::string> StaticPeers(const LaunchDescription& description) {
 // probe that many participant ports per peer (Fast DDS's default is 4).
 constexpr int kParticipantsPerHost = 32;
 
+// UDP socket buffers: a raw camera frame (230 KB) is larger than Linux's default receive
+// buffer (208 KiB), so between hosts most frames lost a fragment and with it the frame. The
+// kernel caps the request at net.core.{r,w}mem_max (4 MiB on Debian 12).
+constexpr int kUdpBufferBytes = 4 << 20;
+
 // The GUID prefix `fast-discovery-server -i 0` takes ("DS" 00 "_EPROSIMA").
 constexpr const char* kServerZeroPrefix = "44.53.00.5f.45.50.52.4f.53.49.4d.41";
 
@@ -41,6 +46,12 @@ std::string FastDdsProfile(const LaunchDescription& description, const std::stri
       "    <transport_descriptor>\n"
       "      <transport_id>saviour_udp</transport_id>\n"
       "      <type>UDPv4</type>\n"
+      "      <sendBufferSize>" +
+      std::to_string(kUdpBufferBytes) +
+      "</sendBufferSize>\n"
+      "      <receiveBufferSize>" +
+      std::to_string(kUdpBufferBytes) +
+      "</receiveBufferSize>\n"
       "      <maxInitialPeersRange>" +
       std::to_string(kParticipantsPerHost) + "</maxInitialPeersRange>\n";
   // Fast DDS 2.9 clients of a discovery server never match with an interface whitelist (the
