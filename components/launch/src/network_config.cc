@@ -25,7 +25,7 @@ constexpr int kParticipantsPerHost = 32;
 
 // UDP socket buffers: a raw camera frame (230 KB) is larger than Linux's default receive
 // buffer (208 KiB), so between hosts most frames lost a fragment and with it the frame. The
-// kernel caps the request at net.core.{r,w}mem_max (4 MiB on Debian 12).
+// kernel caps the request at net.core.{r,w}mem_max (docs/MULTI_HOST.md).
 constexpr int kUdpBufferBytes = 4 << 20;
 
 // The GUID prefix `fast-discovery-server -i 0` takes ("DS" 00 "_EPROSIMA").
