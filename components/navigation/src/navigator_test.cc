@@ -21,6 +21,12 @@ Order OrderOf(Order::Kind kind) {
   return order;
 }
 
+Order GoalOrder(const Vec2& goal) {
+  Order order = OrderOf(Order::Kind::kGoal);
+  order.goal = goal;
+  return order;
+}
+
 NavigatorOptions Options(Mode initial = Mode::kExplore) {
   NavigatorOptions options;
   options.initial_mode = initial;
@@ -31,18 +37,14 @@ TEST(NavigatorTest, DrivesTowardsAnOperatorGoalAndStopsThere) {
   Navigator navigator(Options(Mode::kIdle));
   navigator.SetPose(Pose2{Vec2(0, 0), 0}, 0);
   Scan(&navigator, 25);
-  Order order;
-  order.kind = Order::Kind::kGoal;
-  order.goal = Vec2(5, 0);
-  navigator.HandleOrder(order);
+  navigator.HandleOrder(GoalOrder(Vec2(5, 0)));
   NavigationOutput out = navigator.Update(0);
   EXPECT_EQ(out.mode, Mode::kGoal);
   EXPECT_GT(out.linear_mps, 0.3);
   EXPECT_NEAR(out.angular_rps, 0, 1e-9);
   EXPECT_GT(out.forces.goal.x(), 0);
   // A goal to the left turns the robot first.
-  order.goal = Vec2(0, 5);
-  navigator.HandleOrder(order);
+  navigator.HandleOrder(GoalOrder(Vec2(0, 5)));
   out = navigator.Update(0.1);
   EXPECT_GT(out.angular_rps, 0);
   EXPECT_LT(out.linear_mps, 0.05);
@@ -159,10 +161,7 @@ TEST(NavigatorTest, StopsAndStaysAtAVictimUnlessATeammateIsAlreadyThere) {
 TEST(NavigatorTest, DetectsBeingStuckAndEscapes) {
   NavigatorOptions options = Options(Mode::kGoal);
   Navigator navigator(options);
-  Order order;
-  order.kind = Order::Kind::kGoal;
-  order.goal = Vec2(10, 0);
-  navigator.HandleOrder(order);
+  navigator.HandleOrder(GoalOrder(Vec2(10, 0)));
   Scan(&navigator, 25);
   NavigationOutput out;
   double t = 0;
@@ -303,10 +302,7 @@ TEST(NavigatorTest, AStalledGoalIsPlannedAroundThePocket) {
   const Pose2 pose{Vec2(0, 0), 0};
   NavigatorOptions options = Options(Mode::kGoal);
   Navigator navigator(options);
-  Order order;
-  order.kind = Order::Kind::kGoal;
-  order.goal = Vec2(5, 0);
-  navigator.HandleOrder(order);
+  navigator.HandleOrder(GoalOrder(Vec2(5, 0)));
   NavigationOutput out;
   double t = 0;
   for (; t < 0.5; t += 0.1) {
