@@ -62,7 +62,7 @@ class FakeReader : public Reader {
     while (true) {
       StoredSample stored;
       {
-        std::lock_guard<std::mutex> lock(mutex_);
+        std::lock_guard<std::recursive_mutex> lock(mutex_);
         if (queue_.empty()) return false;
         stored = std::move(queue_.front());
         queue_.pop_front();
@@ -75,23 +75,23 @@ class FakeReader : public Reader {
   }
   int MatchedWriters() const override { return matched_; }
 
-  // Called with g_mutex held.
+  // Called with g_mutex held. Announces the sample holding the reader's lock, which TakeNext()
+  // takes as well: Fast DDS calls on_data_available so, and a node must not deadlock on it.
   void Deliver(const StoredSample& sample) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (qos_.history == QosProfile::History::kKeepLast) {
-        const int kept = static_cast<int>(std::count_if(
-            queue_.begin(), queue_.end(),
-            [&](const StoredSample& s) { return s.info.instance == sample.info.instance; }));
-        if (kept >= qos_.depth) {
-          auto oldest = std::find_if(queue_.begin(), queue_.end(), [&](const StoredSample& s) {
+    std::lock_guard<std::recursive_mutex> lock(mutex_);
+    if (qos_.history == QosProfile::History::kKeepLast) {
+      const int kept =
+          static_cast<int>(std::count_if(queue_.begin(), queue_.end(), [&](const StoredSample& s) {
             return s.info.instance == sample.info.instance;
-          });
-          queue_.erase(oldest);
-        }
+          }));
+      if (kept >= qos_.depth) {
+        auto oldest = std::find_if(queue_.begin(), queue_.end(), [&](const StoredSample& s) {
+          return s.info.instance == sample.info.instance;
+        });
+        queue_.erase(oldest);
       }
-      queue_.push_back(sample);
     }
+    queue_.push_back(sample);
     on_data_();
   }
   void Event(const EndpointEvent& e) {
@@ -108,7 +108,7 @@ class FakeReader : public Reader {
  private:
   std::function<void()> on_data_;
   EventCallback on_event_;
-  std::mutex mutex_;
+  std::recursive_mutex mutex_;
   std::deque<StoredSample> queue_;
 };
 

@@ -11,7 +11,24 @@
 
 namespace saviour::dds {
 
-SubscriptionBase::~SubscriptionBase() = default;
+SubscriptionBase::~SubscriptionBase() { CloseInline(); }
+
+void SubscriptionBase::CloseInline() {
+  if (!inline_gate_) return;
+  std::lock_guard<std::mutex> lock(inline_gate_->mutex);  // waits for a thread inside Execute()
+  inline_gate_->target = nullptr;
+}
+
+void SubscriptionBase::InlineGate::Run() {
+  pending.store(true);
+  while (pending.load()) {
+    std::unique_lock<std::mutex> lock(mutex, std::try_to_lock);
+    if (!lock.owns_lock()) return;  // the thread inside sees `pending` and takes again
+    pending.store(false);
+    if (target == nullptr) return;  // not attached yet (Attach() takes then) or closed
+    target->Execute();
+  }
+}
 
 Result<NodeOptions> ParseNodeArguments(const std::vector<std::string>& arguments,
                                        NodeOptions defaults) {
@@ -315,34 +332,26 @@ Status Node::Attach(const std::shared_ptr<SubscriptionBase>& subscription, const
                     const QosSpec& spec, const SubscriptionOptions& options) {
   QosProfile qos;
   if (Status s = Prepare(topic, spec, &subscription->topic_, &qos); !s.ok()) return s;
-  std::weak_ptr<Waitable> weak = subscription;
   std::function<void()> on_data;
   if (options.run_on_receive_thread) {
-    SubscriptionBase* raw = subscription.get();
-    on_data = [this, weak, raw] {
-      auto alive = weak.lock();
-      if (!alive) return;
-      {
-        std::lock_guard<std::mutex> lock(raw->inline_mutex_);
-        alive->Execute();
-      }
-      // If the owner let go meanwhile, release on the executor: destroying the reader inside
-      // its own listener deadlocks the vendor.
-      if (alive.use_count() == 1) executor_->Post([last = std::move(alive)] {});
-    };
+    subscription->inline_gate_ = std::make_shared<SubscriptionBase::InlineGate>();
+    on_data = [gate = subscription->inline_gate_] { gate->Run(); };
   } else {
-    on_data = [this, weak] { executor_->Notify(weak); };
+    on_data = [this, weak = std::weak_ptr<Waitable>(subscription)] { executor_->Notify(weak); };
   }
   auto reader = participant_->CreateReader(
       DdsName(subscription->topic_), subscription->type_, qos, std::move(on_data),
       EventSink(subscription->topic_, subscription->counters_));
   if (!reader.ok()) return SecurityHint(reader.status(), "subscribe to", subscription->topic_);
   if (options.run_on_receive_thread) {
-    // Samples may arrive on a receive thread before the reader is stored (Execute() skips
-    // them then): store it under the same lock and take what is already waiting.
-    std::lock_guard<std::mutex> lock(subscription->inline_mutex_);
-    subscription->reader_ = std::move(reader).value();
-    subscription->Execute();
+    // Samples announced before now wait in the reader: store it, open the gate, take them.
+    SubscriptionBase::InlineGate& gate = *subscription->inline_gate_;
+    {
+      std::lock_guard<std::mutex> lock(gate.mutex);  // a thread inside finds no target: brief
+      subscription->reader_ = std::move(reader).value();
+      gate.target = subscription.get();
+    }
+    gate.Run();
   } else {
     subscription->reader_ = std::move(reader).value();
   }

@@ -2,7 +2,12 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <future>
+#include <thread>
 
 #include "saviour/dds/generated_types.h"
 #include "saviour/dds/node.h"
@@ -50,6 +55,47 @@ TEST(NodeFakeTest, PublishSubscribeThroughTheExecutor) {
   EXPECT_TRUE(received.empty());  // callbacks only run on the executor
   listener->executor().SpinUntil([&] { return received.size() == 3; }, 2s);
   EXPECT_EQ(received, (std::vector<double>{0, 1, 2}));
+}
+
+// Subscriptions run on the receive thread (the recorder's) are created while samples of their
+// topic arrive. The vendor announces a sample holding its reader lock, which the first take
+// after creation needs as well; a node that waited for the announcing thread there deadlocked
+// both (the recorder's hang in CI, 2026-12-20). The overlap is a race, hence the repetitions.
+TEST(NodeFakeTest, ReceiveThreadSubscriptionsCreatedWhileSamplesArriveDoNotDeadlock) {
+  auto talker = MakeNode("talker", 2);
+  auto listener = MakeNode("listener", 2);
+  auto pub = talker->CreatePublisher<geometry_msgs::msg::Twist>("flood", "sensor_data");
+  ASSERT_TRUE(pub.ok());
+  std::atomic<bool> stop{false};
+  std::thread flood([&] {
+    const geometry_msgs::msg::Twist twist;
+    while (!stop) (void)pub.value()->Publish(twist);
+  });
+  std::atomic<int> received{0};
+  auto subscribing = std::async(std::launch::async, [&] {
+    SubscriptionOptions options;
+    options.run_on_receive_thread = true;
+    for (int i = 0; i < 500; ++i) {
+      auto sub = listener->CreateSubscription<geometry_msgs::msg::Twist>(
+          "flood", "sensor_data",
+          [&](const geometry_msgs::msg::Twist&, const SampleInfo&) { ++received; }, options);
+      if (!sub.ok()) return false;
+      // Keep it until a sample came through it.
+      const auto until = std::chrono::steady_clock::now() + 1s;
+      while (received.load() <= i && std::chrono::steady_clock::now() < until) {
+        std::this_thread::yield();
+      }
+    }
+    return true;
+  });
+  if (subscribing.wait_for(60s) != std::future_status::ready) {
+    std::fprintf(stderr, "deadlocked: a subscription's first take never returned\n");
+    std::abort();  // the deadlocked threads cannot be joined
+  }
+  stop = true;
+  flood.join();
+  EXPECT_TRUE(subscribing.get());
+  EXPECT_GE(received.load(), 500);
 }
 
 TEST(NodeFakeTest, TransientLocalLateJoinerGetsLastStatePerInstance) {

@@ -132,7 +132,24 @@ class SubscriptionBase : public Waitable {
   const TypeSupport& type_;
   std::unique_ptr<Reader> reader_;
   std::shared_ptr<EndpointCounters> counters_;
-  std::mutex inline_mutex_;  // serialises Execute() on receive threads (run_on_receive_thread)
+
+  // Subscription<T>'s destructor calls this first: after it, no receive thread is inside
+  // Execute() or will enter it.
+  void CloseInline();
+
+ private:
+  // run_on_receive_thread: the vendor's callback runs Execute() through the gate, on the thread
+  // that announces data, one thread at a time, never waiting for another. The vendor announces
+  // data holding its reader lock, which Execute()'s take needs too: a thread that waited here
+  // for one inside Execute() could hold the lock that one waits for. The callback holds the
+  // gate, not the subscription, so a receive thread never destroys a reader in its own callback.
+  struct InlineGate {
+    void Run();
+    std::mutex mutex;                    // held by the thread inside Execute()
+    std::atomic<bool> pending{false};    // data announced since that thread last took
+    SubscriptionBase* target = nullptr;  // set once the reader is stored; null once closed
+  };
+  std::shared_ptr<InlineGate> inline_gate_;
 };
 
 template <class T>
@@ -141,6 +158,7 @@ class Subscription : public SubscriptionBase {
   using Callback = std::function<void(const T&, const SampleInfo&)>;
   Subscription(std::string topic, const TypeSupport& type, Callback callback)
       : SubscriptionBase(std::move(topic), type), callback_(std::move(callback)) {}
+  ~Subscription() override { CloseInline(); }  // before callback_ and sample_ go
 
   void Execute() override {
     if (!reader_) return;  // data announced before Attach() stored the reader
