@@ -89,6 +89,7 @@ MissionScore ScoreMission(const MissionRecord& record, const simulator::World& w
     victim.victim_id = report->victim_id;
     victim.robot_id = report->robot_id;
     victim.position = report->position;
+    victim.time_s = static_cast<double>(report->stamp_ns) * 1e-9;
     victim.error_m = std::numeric_limits<double>::infinity();
     for (const TrueVictim& candidate : truth) {
       const double d = (candidate.position - report->position).norm();
@@ -142,6 +143,7 @@ nlohmann::json ToJson(const MissionScore& score) {
                        {"robot_id", v.robot_id},
                        {"x", v.position.x()},
                        {"y", v.position.y()},
+                       {"time_s", v.time_s},
                        {"nearest_true_id", v.nearest_true_id},
                        {"error_m", finite(v.error_m)},
                        {"true_positive", v.true_positive},

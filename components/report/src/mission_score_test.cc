@@ -85,6 +85,7 @@ TEST(MissionScoreTest, TheFirstReportNearAVictimFindsItLaterOnesAreDuplicates) {
   EXPECT_NEAR(score.victims[0].error_m, std::hypot(2.5, 2.5), 1e-9);
   EXPECT_TRUE(score.victims[1].true_positive);
   EXPECT_NEAR(score.victims[1].error_m, 0.5, 1e-9);
+  EXPECT_DOUBLE_EQ(score.victims[1].time_s, 2.0);
   EXPECT_TRUE(score.victims[2].duplicate);
   EXPECT_FALSE(score.victims[2].true_positive);
 }

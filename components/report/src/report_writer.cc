@@ -335,16 +335,17 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
        << " found; " << score.true_positives << " true and " << score.false_positives
        << " false reports reached the station (scoring radius "
        << Number(inputs.world->victim_scoring_radius_m, 1) << " m).</p>\n";
-  html << "<table><tr><th>report</th><th>robot</th><th>position (m)</th><th>nearest victim</th>"
+  html << "<table><tr><th>report</th><th>robot</th><th>time (s)</th><th>position (m)</th>"
+       << "<th>nearest victim</th>"
        << "<th>error (m)</th><th>verdict</th><th>detector</th><th>photo</th></tr>\n";
   for (const VictimScore& v : score.victims) {
     const auto report =
         std::find_if(record.victims.begin(), record.victims.end(),
                      [&](const ReportedVictim& r) { return r.victim_id == v.victim_id; });
     html << "<tr><td>" << dds::EscapeXml(v.victim_id) << "</td><td>" << dds::EscapeXml(v.robot_id)
-         << "</td><td>(" << Number(v.position.x()) << ", " << Number(v.position.y()) << ")</td><td>"
-         << dds::EscapeXml(v.nearest_true_id) << "</td><td>"
-         << (std::isfinite(v.error_m) ? Number(v.error_m) : "-") << "</td><td>"
+         << "</td><td>" << Number(v.time_s, 1) << "</td><td>(" << Number(v.position.x()) << ", "
+         << Number(v.position.y()) << ")</td><td>" << dds::EscapeXml(v.nearest_true_id)
+         << "</td><td>" << (std::isfinite(v.error_m) ? Number(v.error_m) : "-") << "</td><td>"
          << (v.true_positive ? "found"
              : v.duplicate   ? "duplicate"
                              : "false")

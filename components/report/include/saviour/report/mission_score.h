@@ -30,6 +30,7 @@ struct VictimScore {
   std::string victim_id;  // the report's id
   std::string robot_id;
   Vec2 position{0, 0};
+  double time_s = 0;            // the report's stamp: simulated seconds since the mission began
   std::string nearest_true_id;  // "" when the world has no victims
   double error_m = 0;           // to the nearest true victim
   bool true_positive = false;   // within the world's scoring radius of a true victim ...
