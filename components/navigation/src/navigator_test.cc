@@ -203,6 +203,7 @@ TEST(NavigatorTest, ExploresTowardsUnclearedSpaceAndAvoidsAWallAhead) {
 Vec2 ExplorationPull(double turn_cost_m_per_rad, double teammate_margin_m,
                      const std::optional<Vec2>& teammate, double interior_cost_m = 0) {
   NavigatorOptions options = Options(Mode::kExplore);
+  options.coverage.clear_range_m = 3.5;  // the geometry above
   options.exploration.turn_cost_m_per_rad = turn_cost_m_per_rad;
   options.exploration.teammate_margin_m = teammate_margin_m;
   options.exploration.interior_cost_m = interior_cost_m;

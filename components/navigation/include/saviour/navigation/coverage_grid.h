@@ -20,8 +20,11 @@ namespace saviour::navigation {
 struct CoverageOptions {
   double cell_m = 0.5;
   double camera_fov_rad = 1.0471975511965976;  // the simulator's camera: 60 degrees
-  double clear_range_m = 3.5;                  // the detector's reach
-  double wall_margin_m = 0.35;                 // cells this close to a hit are not traversable
+  // The victim node's reach (its localisation.max_range_m): it places no victim farther off,
+  // so a cell seen only from farther is not cleared (docs/PERFORMANCE.md, "The camera clears
+  // only within the detector's reach").
+  double clear_range_m = 2.8;
+  double wall_margin_m = 0.35;         // cells this close to a hit are not traversable
   double min_target_distance_m = 1.0;  // nearer uncleared cells are left to the camera's sweep
   double lookahead_m = 1.5;            // the force points at the path this far ahead
   double search_radius_m = 40.0;       // path length beyond which nothing attracts

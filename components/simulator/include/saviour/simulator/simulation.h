@@ -45,8 +45,9 @@ struct SimulationOptions {
   bool camera_enabled = true;
   double coverage_cell_m = 0.5;  // resolution of the explored-area estimate
   // Searched area: explored cells that were also inside the camera's horizontal view within
-  // this range (the victim detector's reach), i.e. where a victim would have been seen.
-  double search_range_m = 3.5;
+  // this range (the victim node's reach, its localisation.max_range_m), i.e. where a victim
+  // would have been seen.
+  double search_range_m = 2.8;
 };
 
 // Receives what a step produces. Callbacks run inside Simulation::Step(); references are valid
