@@ -113,9 +113,31 @@ void OccupancyGrid::AppendOccupiedNear(const Pose2& pose, double radius_m,
   const int reach = static_cast<int>(std::ceil(radius_m / opt_.cell_m));
   const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const double half = opt_.cell_m / 2;
+  // The cells the points already given (the live scan) fall in.
+  std::vector<int> seen;
+  seen.reserve(points->size());
+  for (const Vec2& p : *points) {
+    int x, y;
+    if (CellOf(pose.position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()), &x, &y)) {
+      seen.push_back(Index(x, y));
+    }
+  }
+  std::sort(seen.begin(), seen.end());
+  auto seen_near = [&](int x, int y) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if (Inside(x + dx, y + dy) &&
+            std::binary_search(seen.begin(), seen.end(), Index(x + dx, y + dy))) {
+          return true;
+        }
+      }
+    }
+    return false;
+  };
   for (int y = ry - reach; y <= ry + reach; ++y) {
     for (int x = rx - reach; x <= rx + reach; ++x) {
       if (!Inside(x, y) || !Occupied(Index(x, y))) continue;
+      if (seen_near(x, y)) continue;  // the scan sees this wall: its returns are more exact
       // The wall is somewhere in the cell: take the cell's point nearest to the robot.
       const Vec2 centre = Centre(Index(x, y));
       const Vec2 closest(std::clamp(pose.position.x(), centre.x() - half, centre.x() + half),
@@ -186,6 +208,11 @@ int PlanToCheapest(const OccupancyGrid& grid, const Vec2& start,
         const int neighbour = grid.Index(nx, ny);
         // Occupied cells are never planned on, unknown ones only if asked.
         if (!grid.Free(neighbour) && (grid.Known(neighbour) || !through_unknown)) continue;
+        // Inflated cells only on the way out of them: each step nearer fewer occupied cells.
+        // A gap the robot does not fit is no way through, however short.
+        if (grid.Blocked(neighbour) && !(grid.BlockedBy(neighbour) < grid.BlockedBy(cell))) {
+          continue;
+        }
         float step = (dx != 0 && dy != 0) ? 1.4142f : 1.0f;
         if (grid.Near(neighbour)) step += static_cast<float>(near_cost);
         if (grid.Blocked(neighbour)) step += 50.0f;

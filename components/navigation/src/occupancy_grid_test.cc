@@ -114,11 +114,32 @@ TEST(PlanToNearestTest, LeadsThroughAGapTheRobotFitsAndNotThroughOneItDoesNot) {
       }
       EXPECT_GE(length, 3.0);
     } else {
-      // 0.5 m: every cell of the gap is within the 0.35 m inflation of an edge. The path may
-      // squeeze through inflated cells only at their heavy cost, so it is far longer.
-      EXPECT_TRUE(target < 0 || length > 30) << length;
+      // 0.5 m: every cell of the gap is within the 0.35 m inflation of an edge. Inflated
+      // cells are entered only to get out of them, so there is no way through.
+      EXPECT_EQ(target, -1) << length;
     }
   }
+}
+
+TEST(PlanToNearestTest, AStartInsideTheInflationGetsOutButNotThroughAGapItDoesNotFit) {
+  OccupancyGrid grid(SmallGrid());
+  for (const Vec2 from : {Vec2(0, 0), Vec2(-0.5, -0.5), Vec2(0.5, -0.5)}) {
+    for (int i = 0; i < 3; ++i) {
+      grid.AddScan(Pose2{from, 0}, -M_PI, M_PI / 180, WallWithGapScan(from, 0.5), 20.0);
+    }
+  }
+  PlannerScratch scratch;
+  std::vector<Vec2> path;
+  double length = 0;
+  // 0.2 m below the wall, beside the gap: inside the inflation.
+  const Vec2 start(0.8, 0.8);
+  int sx, sy;
+  ASSERT_TRUE(grid.CellOf(start, &sx, &sy));
+  ASSERT_TRUE(grid.Blocked(grid.Index(sx, sy)));
+  const auto below = [&](int cell) { return grid.Centre(cell).y() < 0.0 && !grid.Blocked(cell); };
+  EXPECT_GE(PlanToNearest(grid, start, below, 3.0, &scratch, &path, &length), 0);
+  const auto beyond = [&](int cell) { return grid.Centre(cell).y() > 3.0; };
+  EXPECT_EQ(PlanToNearest(grid, start, beyond, 3.0, &scratch, &path, &length), -1);
 }
 
 TEST(PlanToNearestTest, NoTargetOrAStartOutsideTheGridGivesNone) {
@@ -188,6 +209,28 @@ TEST(OccupancyGridTest, PlansThroughUnknownCellsOnlyWhenAskedAndNeverThroughWall
     if (path[i - 1].y() < 1.0 && path[i].y() >= 1.0) EXPECT_LT(std::abs(path[i].x()), 1.0);
   }
   EXPECT_GT(length, (Vec2(4.05, 3.05)).norm());
+}
+
+TEST(OccupancyGridTest, RemembersOnlyTheObstaclesTheLiveScanDoesNotSee) {
+  OccupancyGrid grid(SmallGrid());
+  // A wall along y = 1 with a gap for |x| < 0.25, seen from the origin.
+  for (int i = 0; i < 3; ++i) {
+    grid.AddScan(Pose2{}, -M_PI, M_PI / 180, WallWithGapScan(Vec2(0, 0), 0.5), 20.0);
+  }
+  // Without a live scan every occupied cell within 1.2 m is remembered ...
+  std::vector<Vec2> remembered;
+  grid.AppendOccupiedNear(Pose2{}, 1.2, &remembered);
+  ASSERT_FALSE(remembered.empty());
+  // ... a cell's point nearest to the robot, up to half a cell nearer than the wall.
+  for (const Vec2& p : remembered) EXPECT_GE(p.y(), 0.9) << p.transpose();
+  // The live scan sees the part right of the gap: only the left part is remembered.
+  std::vector<Vec2> points;
+  for (double x = 0.25; x <= 1.3; x += 0.05) points.emplace_back(x, 1.0);
+  const size_t live = points.size();
+  grid.AppendOccupiedNear(Pose2{}, 1.2, &points);
+  ASSERT_GT(points.size(), live);
+  for (size_t i = live; i < points.size(); ++i)
+    EXPECT_LT(points[i].x(), 0) << points[i].transpose();
 }
 
 TEST(LookaheadPointTest, TheFirstPointFarEnoughAfterTheNearest) {

@@ -41,11 +41,14 @@ class OccupancyGrid {
   bool Occupied(int index) const { return known_[index] && value_[index] > 0; }
   bool Free(int index) const { return known_[index] && value_[index] <= 0; }
   bool Blocked(int index) const { return blocked_[index] > 0; }  // within inflation of occupied
+  int BlockedBy(int index) const { return blocked_[index]; }     // occupied cells that near
   bool Near(int index) const { return near_[index] > 0; }
-  // Appends, in the frame of `pose` (x forward), the point nearest to the pose of every
-  // occupied cell within radius_m of it in x and y (a square): the remembered obstacles a safety
-  // check should see beside the live scan (something thin seen edge-on gives the laser few
-  // returns or none).
+  // Appends to `points` (the live scan, in the frame of `pose`: x forward), in that frame, the
+  // point nearest to the pose of every occupied cell within radius_m of it in x and y (a
+  // square) that no given point falls in or next to: the remembered obstacles a safety check
+  // should see beside the live scan (something thin seen edge-on gives the laser few returns or
+  // none). Where the scan sees the wall, its returns stand alone: a cell's nearest point lies up
+  // to a cell nearer than the wall, and so closed doors the robot fits through.
   void AppendOccupiedNear(const Pose2& pose, double radius_m, std::vector<Vec2>* points) const;
   // Whether at least `fraction` of the cells within radius_m of cell `index` in x and y (a
   // square) are unknown; cells outside the grid count as unknown. Stops counting once they are.
@@ -73,9 +76,10 @@ struct PlannerScratch {
 };
 
 // Dijkstra from `start` over free cells (diagonal steps cost sqrt 2, cells near obstacles
-// `near_cost` more, inflated cells 50 more: planned through only to get out of them) to the
-// cheapest cell other than the start for which `is_target(index)` holds. Fills `path` (cell
-// centres, start first) and `path_length_m`; returns the target's index, -1 if none is
+// `near_cost` more, inflated cells 50 more and entered only on the way out of them, each step
+// within inflation of fewer occupied cells: a start inside gets out, no path crosses them) to
+// the cheapest cell other than the start for which `is_target(index)` holds. Fills `path`
+// (cell centres, start first) and `path_length_m`; returns the target's index, -1 if none is
 // reachable.
 int PlanToNearest(const OccupancyGrid& grid, const Vec2& start,
                   const std::function<bool(int index)>& is_target, double near_cost,
