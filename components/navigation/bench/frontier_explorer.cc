@@ -98,16 +98,6 @@ FrontierCommand FrontierExplorer::Update(const Pose2& pose, double angle_min,
   }
   command.done = done_;
   if (!goal_ || path_.empty()) return command;
-
-  const Vec2 target = LookaheadPoint(path_, pose.position, options_.lookahead_m);
-  const Vec2 towards = target - pose.position;
-  if (towards.norm() < 1e-6) return command;
-  const double error = WrapAngle(std::atan2(towards.y(), towards.x()) - pose.yaw);
-  command.angular_rps =
-      std::clamp(options_.turn_gain * error, -options_.max_turn_rps, options_.max_turn_rps);
-  const bool arrived = (*goal_ - pose.position).norm() < options_.goal_reached_m;
-  const double alignment = std::max(0.0, std::cos(error));
-  const double linear = arrived ? 0.0 : options_.max_speed_mps * alignment * alignment;
   std::vector<Vec2> points;
   points.reserve(ranges.size());
   for (size_t i = 0; i < ranges.size(); ++i) {
@@ -119,8 +109,34 @@ FrontierCommand FrontierExplorer::Update(const Pose2& pose, double angle_min,
   // As move_base's local planner checks its costmap, not only the latest scan: occupied cells
   // close by count too.
   grid_.AppendOccupiedNear(pose, options_.memory_radius_m, &points);
+  if (time_s < backing_up_until_s_) {
+    command.linear_mps = LimitSpeed(-options_.backup_mps, 0, points, options_.safety);
+    command.safety_limited = command.linear_mps > -options_.backup_mps + 1e-9;
+    return command;
+  }
+
+  const Vec2 target = LookaheadPoint(path_, pose.position, options_.lookahead_m);
+  const Vec2 towards = target - pose.position;
+  if (towards.norm() < 1e-6) return command;
+  const double error = WrapAngle(std::atan2(towards.y(), towards.x()) - pose.yaw);
+  command.angular_rps =
+      std::clamp(options_.turn_gain * error, -options_.max_turn_rps, options_.max_turn_rps);
+  const bool arrived = (*goal_ - pose.position).norm() < options_.goal_reached_m;
+  const double alignment = std::max(0.0, std::cos(error));
+  const double linear = arrived ? 0.0 : options_.max_speed_mps * alignment * alignment;
   command.linear_mps = LimitSpeed(linear, command.angular_rps, points, options_.safety);
   command.safety_limited = command.linear_mps < linear - 1e-9;
+  const bool held = linear > 0.1 && command.linear_mps < 0.02;
+  if (!held) {
+    held_since_s_ = -1;
+  } else if (held_since_s_ < 0) {
+    held_since_s_ = time_s;
+  } else if (time_s - held_since_s_ >= options_.recovery_after_s) {
+    held_since_s_ = -1;
+    ++recoveries_;
+    backing_up_until_s_ = time_s + options_.backup_m / options_.backup_mps;
+    last_plan_s_ = backing_up_until_s_ - options_.replan_period_s;  // replan once backed up
+  }
   return command;
 }
 

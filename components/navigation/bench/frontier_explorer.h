@@ -6,7 +6,8 @@
 // default global planner, is that same Dijkstra; A* with an admissible heuristic returns the
 // same path); a pure-pursuit follower drives the path under the same safety layer as the
 // field (safety.h), fed with the scan and the grid's occupied cells nearby. A goal with no
-// progress for progress_timeout_s is blacklisted, as explore_lite does. Not thread-safe.
+// progress for progress_timeout_s is blacklisted, as explore_lite does; held by the safety
+// layer, the robot backs up and replans (Nav2's BackUp recovery). Not thread-safe.
 #ifndef SAVIOUR_NAVIGATION_BENCH_FRONTIER_EXPLORER_H_
 #define SAVIOUR_NAVIGATION_BENCH_FRONTIER_EXPLORER_H_
 
@@ -36,6 +37,11 @@ struct FrontierExplorerOptions {
   // Occupied grid cells this close join the scan in the safety check (move_base's local
   // planner avoids what its costmap remembers, not only the latest scan).
   double memory_radius_m = 1.2;
+  // Nav2's BackUp recovery: held by the safety layer this long while it wants to drive, the
+  // robot backs up this far at this speed (under the safety layer too), then replans.
+  double recovery_after_s = 2.0;
+  double backup_m = 0.3;
+  double backup_mps = 0.15;
 };
 
 struct FrontierCommand {
@@ -59,6 +65,7 @@ class FrontierExplorer {
   std::optional<Vec2> goal() const { return goal_; }
   int replans() const { return replans_; }
   int blacklisted() const { return static_cast<int>(blacklist_.size()); }
+  int recoveries() const { return recoveries_; }
 
  private:
   // Nearest frontier by Dijkstra from `start`; fills path_ and goal_; false if none.
@@ -76,8 +83,11 @@ class FrontierExplorer {
   double best_goal_distance_ = 1e9;
   double last_progress_s_ = 0;
   bool done_ = false;
-  PlannerScratch scratch_;  // Dijkstra's, kept between plans
-  double goal_cost_ = 0;    // path length to goal_ at the last replan
+  PlannerScratch scratch_;          // Dijkstra's, kept between plans
+  double goal_cost_ = 0;            // path length to goal_ at the last replan
+  double held_since_s_ = -1;        // held by the safety layer since (-1: not held)
+  double backing_up_until_s_ = -1;  // recovering until
+  int recoveries_ = 0;
   int replans_ = 0;
 };
 

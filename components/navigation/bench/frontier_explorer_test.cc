@@ -78,5 +78,36 @@ TEST(FrontierExplorerTest, SafetyLayerStopsBeforeAnObstacleOnThePath) {
   EXPECT_LE(command.linear_mps, 0.0);
 }
 
+TEST(FrontierExplorerTest, HeldByTheSafetyLayerItBacksUp) {
+  FrontierExplorerOptions options;
+  options.grid = SmallGrid();
+  FrontierExplorer explorer(options);
+  // All round: a corridor (walls at y = +-1) closed 1 m behind the robot, open ahead, so the
+  // one frontier is ahead; then something 0.35 m ahead that the plan does not know of yet.
+  std::vector<float> scan;
+  for (int i = 0; i < 360; ++i) {
+    const double angle = -M_PI + i * M_PI / 180;
+    const double c = std::cos(angle), s = std::abs(std::sin(angle));
+    double range = s > 1e-6 ? 1.0 / s : 20.0;
+    if (c < -1e-6) range = std::min(range, -1.0 / c);
+    scan.push_back(static_cast<float>(std::min(range, 20.0)));
+  }
+  explorer.Update(Pose2{}, -M_PI, M_PI / 180, scan, 20.0, 0.0);
+  ASSERT_TRUE(explorer.goal());
+  EXPECT_GT(explorer.goal()->x(), 0);
+  for (int i = 178; i <= 182; ++i) scan[i] = 0.35f;
+  FrontierCommand command;
+  double t = 0.1;
+  for (; t < 1.9; t += 0.1) {
+    command = explorer.Update(Pose2{}, -M_PI, M_PI / 180, scan, 20.0, t);
+    EXPECT_LE(command.linear_mps, 0.0);
+  }
+  EXPECT_EQ(explorer.recoveries(), 0);
+  for (; t < 2.5; t += 0.1) command = explorer.Update(Pose2{}, -M_PI, M_PI / 180, scan, 20.0, t);
+  EXPECT_EQ(explorer.recoveries(), 1);
+  EXPECT_LT(command.linear_mps, 0.0);  // backing up, under the safety layer too
+  EXPECT_GE(command.linear_mps, -options.backup_mps);
+}
+
 }  // namespace
 }  // namespace saviour::navigation
