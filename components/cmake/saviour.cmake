@@ -19,10 +19,12 @@ function(saviour_library name)
   set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endfunction()
 
-# saviour_executable(NAME SRCS ... [DEPS ...]): a program in build/bin.
+# saviour_executable(NAME SRCS ... [DEPS ...]): a program in build/bin. Its symbols are
+# exported, so the crash handler (components/dds/src/executor.cc) can name its functions.
 function(saviour_executable name)
   cmake_parse_arguments(ARG "" "" "SRCS;DEPS" ${ARGN})
   add_executable(${name} ${ARG_SRCS})
+  set_target_properties(${name} PROPERTIES ENABLE_EXPORTS ON)
   target_compile_options(${name} PRIVATE ${SAVIOUR_WARNINGS})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS})
 endfunction()

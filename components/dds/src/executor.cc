@@ -1,10 +1,13 @@
 #include "saviour/dds/executor.h"
 
+#include <execinfo.h>
 #include <semaphore.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <csignal>
+#include <cstring>
 #include <set>
 #include <thread>
 
@@ -25,6 +28,25 @@ void OnSignal(int) {
   sem_post(&g_signal_semaphore);
 }
 
+// A crash writes its stack to stderr (the component's log) and then dies of the same signal,
+// so a segfault seen once on a CI machine says where it happened. Names come from the dynamic
+// symbol tables (saviour_executable exports the programs' own); addr2line resolves the rest.
+void OnCrash(int signal_number) {
+  const char* name = signal_number == SIGSEGV  ? "SIGSEGV"
+                     : signal_number == SIGBUS ? "SIGBUS"
+                     : signal_number == SIGFPE ? "SIGFPE"
+                     : signal_number == SIGILL ? "SIGILL"
+                                               : "SIGABRT";
+  auto print = [](const char* text) { (void)!write(STDERR_FILENO, text, std::strlen(text)); };
+  print("\n*** ");
+  print(name);
+  print("; stack:\n");
+  void* frames[64];
+  backtrace_symbols_fd(frames, backtrace(frames, 64), STDERR_FILENO);
+  std::signal(signal_number, SIG_DFL);
+  std::raise(signal_number);
+}
+
 void InstallSignalHandlers() {
   static std::once_flag once;
   std::call_once(once, [] {
@@ -34,6 +56,15 @@ void InstallSignalHandlers() {
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, nullptr);
     sigaction(SIGTERM, &action, nullptr);
+    void* warm_up[1];
+    backtrace(warm_up, 1);  // loads libgcc now: the first call may allocate
+    struct sigaction crash = {};
+    crash.sa_handler = &OnCrash;
+    sigemptyset(&crash.sa_mask);
+    crash.sa_flags = SA_RESETHAND;
+    for (int signal_number : {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT}) {
+      sigaction(signal_number, &crash, nullptr);
+    }
     std::thread([] {
       while (true) {
         while (sem_wait(&g_signal_semaphore) != 0) {

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -147,6 +148,17 @@ TEST(NodeFakeTest, UnknownProfileAndBadTopicAreErrors) {
   ASSERT_FALSE(node.ok());
   EXPECT_NE(node.status().message().find("unknown DDS backend 'carrier_pigeon'"),
             std::string::npos);
+}
+
+// Every node's process prints its stack when it crashes, then dies of the same signal.
+TEST(NodeFakeDeathTest, ACrashPrintsItsStackAndDiesOfTheSignal) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");  // the executor starts a thread
+  EXPECT_EXIT(
+      {
+        auto node = MakeNode("crashing", 3);
+        std::raise(SIGSEGV);
+      },
+      ::testing::KilledBySignal(SIGSEGV), "\\*\\*\\* SIGSEGV; stack:\n.*0x");
 }
 
 TEST(NodeFakeTest, TimersFireOnTheExecutor) {
