@@ -1,5 +1,7 @@
 #include "saviour/dds/node.h"
 
+#include <openssl/crypto.h>
+
 #include <cstdlib>
 #include <ctime>
 #include <filesystem>
@@ -10,6 +12,17 @@
 #include "saviour/security/keystore.h"
 
 namespace saviour::dds {
+namespace {
+
+// Both vendors' DDS Security uses OpenSSL, which by default frees itself in an atexit handler.
+// A vendor receive thread still decrypting at exit then used a freed lock: saviour-sim died of
+// SIGSEGV in CRYPTO_THREAD_read_lock under AESGCMGMAC_Transform::compute_sessionkey
+// (docs/SECURITY.md). OpenSSL's memory is left to the operating system instead; this must be
+// the process's first OpenSSL call, so it runs while the program starts.
+[[maybe_unused]] const bool kOpenSslWithoutAtExit =
+    OPENSSL_init_crypto(OPENSSL_INIT_NO_ATEXIT, nullptr) == 1;
+
+}  // namespace
 
 SubscriptionBase::~SubscriptionBase() { CloseInline(); }
 
