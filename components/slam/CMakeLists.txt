@@ -4,6 +4,7 @@ saviour_library(saviour_slam
   SRCS
     src/carmen_reader.cc
     src/line_extractor.cc
+    src/map_consistency.cc
     src/odometry_buffer.cc
     src/odometry_calibrator.cc
     src/pose_graph.cc
@@ -37,6 +38,7 @@ saviour_test(slam_test
   SRCS
     src/carmen_reader_test.cc
     src/line_extractor_test.cc
+    src/map_consistency_test.cc
     src/odometry_buffer_test.cc
     src/odometry_calibrator_test.cc
     src/pose_graph_test.cc
@@ -63,6 +65,15 @@ if(SAVIOUR_BUILD_TESTS)
             --out ${CMAKE_CURRENT_BINARY_DIR}/aces_first150.tum --timing)
   set_tests_properties(saviour_slam_tool_runs_on_aces_slice PROPERTIES
     PASS_REGULAR_EXPRESSION "scans 150" TIMEOUT 60)
+  # The consistency report of the slice's reference against itself: every scan paired, walls
+  # found (the unit tests check the figures).
+  add_test(NAME saviour_slam_consistency_on_aces_slice
+    COMMAND saviour-slam consistency
+            --carmen ${PROJECT_SOURCE_DIR}/tests/data/slam/aces_first150.clf
+            --tum ${PROJECT_SOURCE_DIR}/tests/data/slam/aces_first150.gt.tum
+            --tum ${PROJECT_SOURCE_DIR}/tests/data/slam/aces_first150.gt.tum)
+  set_tests_properties(saviour_slam_consistency_on_aces_slice PROPERTIES
+    PASS_REGULAR_EXPRESSION "scans 150 of 150\n.*\n[^\n]*gt.tum +[1-9][0-9]* +[0-9.]+" TIMEOUT 60)
 endif()
 
 # Optional benchmark: the PCL ICP chain the issue compares against (docs/PERFORMANCE.md).

@@ -1,5 +1,6 @@
 #include "saviour/slam/trajectory_metrics.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -24,9 +25,9 @@ RelativeError RelativePoseError(const std::vector<Pose2>& ref, const std::vector
   return out;
 }
 
-double AbsoluteTrajectoryError(const std::vector<Pose2>& ref, const std::vector<Pose2>& est) {
+std::vector<Pose2> AlignTrajectory(const std::vector<Pose2>& ref, const std::vector<Pose2>& est) {
   const size_t n = std::min(ref.size(), est.size());
-  if (n == 0) return 0.0;
+  if (n == 0) return est;
   Eigen::Vector2d gm = Eigen::Vector2d::Zero(), em = Eigen::Vector2d::Zero();
   for (size_t i = 0; i < n; ++i) {
     gm += ref[i].translation();
@@ -40,11 +41,22 @@ double AbsoluteTrajectoryError(const std::vector<Pose2>& ref, const std::vector<
     sxx += a.dot(b);
     sxy += a.x() * b.y() - a.y() * b.x();
   }
-  const Pose2 align(0, 0, std::atan2(sxy, sxx));
+  const Pose2 turn(0, 0, std::atan2(sxy, sxx));
+  const Eigen::Vector2d t = gm - turn * em;
+  const Pose2 align(t.x(), t.y(), turn.theta);
+  std::vector<Pose2> out;
+  out.reserve(est.size());
+  for (const Pose2& p : est) out.push_back(align * p);
+  return out;
+}
+
+double AbsoluteTrajectoryError(const std::vector<Pose2>& ref, const std::vector<Pose2>& est) {
+  const size_t n = std::min(ref.size(), est.size());
+  if (n == 0) return 0.0;
+  const std::vector<Pose2> aligned = AlignTrajectory(ref, est);
   double err = 0.0;
   for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d r = align * (est[i].translation() - em) + gm;
-    err += (r - ref[i].translation()).squaredNorm();
+    err += (aligned[i].translation() - ref[i].translation()).squaredNorm();
   }
   return std::sqrt(err / n);
 }

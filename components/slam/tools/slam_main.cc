@@ -1,6 +1,7 @@
 // saviour-slam: the segment SLAM offline over a CARMEN log, or live on DDS.
 //   saviour-slam run --carmen IN.clf --out OUT.tum [--timing]
 //   saviour-slam node --robot robot1 --domain 11 --use-sim-time [--initial-pose X Y YAW]
+//   saviour-slam consistency --carmen IN.clf --tum A.tum [--tum B.tum ...] [--window N]
 // `node` takes the standard node arguments too (--dds, --qos-file, --params-file,
 // -p name:=value, --log-level); its parameters are listed in components/slam/README.md.
 #include <CLI/CLI.hpp>
@@ -9,14 +10,18 @@
 #include <cstdlib>
 #include <fstream>
 #include <iostream>
+#include <iterator>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "saviour/dds/executor.h"
 #include "saviour/slam/carmen_reader.h"
+#include "saviour/slam/map_consistency.h"
 #include "saviour/slam/segment_slam.h"
 #include "saviour/slam/slam_option_names.h"
 #include "saviour/slam/timing_stats.h"
+#include "saviour/slam/trajectory_metrics.h"
 #include "slam_node.h"
 #include "slam_node_options.h"
 
@@ -36,20 +41,27 @@ bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   return SetSlamOption(kv.substr(0, eq), v, o);
 }
 
+// Reads a CARMEN log's scans; false (and a message) if the file cannot be opened. Malformed
+// lines are reported and skipped.
+bool ReadScans(const std::string& path, std::vector<CarmenScan>* scans, CarmenReadStats* stats) {
+  std::ifstream in(path);
+  if (!in) {
+    std::cerr << "saviour-slam: cannot open " << path << "\n";
+    return false;
+  }
+  *stats = ReadCarmen(
+      in, CarmenReadOptions(), [&](const CarmenScan& s) { scans->push_back(s); },
+      [&](int line, const std::string& msg) {
+        std::cerr << path << ":" << line << ": skipped: " << msg << "\n";
+      });
+  return true;
+}
+
 int Run(const std::string& carmen_path, const std::string& out_path, bool timing, bool loop_closure,
         bool online_poses, const std::vector<std::string>& overrides) {
-  std::ifstream in(carmen_path);
-  if (!in) {
-    std::cerr << "saviour-slam: cannot open " << carmen_path << "\n";
-    return 2;
-  }
   std::vector<CarmenScan> scans;
-  CarmenReadOptions read_options;
-  const CarmenReadStats stats = ReadCarmen(
-      in, read_options, [&](const CarmenScan& s) { scans.push_back(s); },
-      [&](int line, const std::string& msg) {
-        std::cerr << carmen_path << ":" << line << ": skipped: " << msg << "\n";
-      });
+  CarmenReadStats stats;
+  if (!ReadScans(carmen_path, &scans, &stats)) return 2;
 
   SegmentSlamOptions options = CreateSegmentSlamOptions();
   options.loop_closure = loop_closure;
@@ -113,6 +125,51 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
   std::printf("time_per_scan_median_ms %.4f\ntime_per_scan_p99_ms %.4f\n", Quantile(totals, 0.5),
               Quantile(totals, 0.99));
   if (timing) std::printf("%s", FormatTimingTable(slam.timings()).c_str());
+  return 0;
+}
+
+// `consistency`: the wall thickness (map_consistency.h) of each trajectory over the scans
+// every trajectory has a pose for (timestamps to 1 ms), each aligned to the first.
+int RunConsistency(const std::string& carmen_path, const std::vector<std::string>& tum_paths,
+                   const MapConsistencyOptions& options) {
+  std::vector<CarmenScan> scans;
+  CarmenReadStats stats;
+  if (!ReadScans(carmen_path, &scans, &stats)) return 2;
+  std::vector<std::map<int64_t, Pose2>> by_time;
+  for (const std::string& path : tum_paths) {
+    std::ifstream in(path);
+    if (!in) {
+      std::cerr << "saviour-slam: cannot open " << path << "\n";
+      return 2;
+    }
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::map<int64_t, Pose2>& poses = by_time.emplace_back();
+    for (const TimedPose& p : ParseTum(text)) poses[std::llround(p.time_s * 1e3)] = p.pose;
+  }
+  std::vector<LaserScan> used;
+  std::vector<std::vector<Pose2>> trajectories(tum_paths.size());
+  for (const CarmenScan& s : scans) {
+    const int64_t ms = std::llround(s.time_s * 1e3);
+    bool everywhere = true;
+    for (const auto& poses : by_time) everywhere = everywhere && poses.count(ms) > 0;
+    if (!everywhere) continue;
+    used.push_back(s.scan);
+    for (size_t t = 0; t < by_time.size(); ++t) trajectories[t].push_back(by_time[t].at(ms));
+  }
+  if (used.empty()) {
+    std::cerr << "saviour-slam: no scan of " << carmen_path << " has a pose in every trajectory\n";
+    return 1;
+  }
+  for (size_t t = 1; t < trajectories.size(); ++t) {
+    trajectories[t] = AlignTrajectory(trajectories[0], trajectories[t]);
+  }
+  const std::vector<ConsistencySummary> summary = CompareConsistency(used, trajectories, options);
+  std::printf("scans %zu of %zu\n%-40s %6s %10s %8s\n", used.size(), scans.size(), "trajectory",
+              "cells", "median_cm", "mean_cm");
+  for (size_t t = 0; t < summary.size(); ++t) {
+    std::printf("%-40s %6d %10.2f %8.2f\n", tum_paths[t].c_str(), summary[t].cells,
+                summary[t].median_m * 100, summary[t].mean_m * 100);
+  }
   return 0;
 }
 
@@ -202,7 +259,28 @@ int main(int argc, char** argv) {
       "segment_map_period_s, trajectory_period_s, ... and every SLAM option of --set\n"
       "(components/slam/README.md).");
 
+  CLI::App* consistency = app.add_subcommand(
+      "consistency",
+      "How thick each trajectory makes the walls of its own scans: no reference needed");
+  std::vector<std::string> tums;
+  MapConsistencyOptions consistency_options;
+  consistency->add_option("--carmen", carmen, "the CARMEN log the trajectories are of")->required();
+  consistency
+      ->add_option("--tum", tums, "a TUM trajectory; repeat to compare (the first is the frame)")
+      ->required();
+  consistency
+      ->add_option("--window", consistency_options.window_scans,
+                   "compare scans only within windows of this many consecutive scans")
+      ->check(CLI::PositiveNumber);
+  consistency->add_option("--cell", consistency_options.cell_m, "cell side, m")
+      ->check(CLI::PositiveNumber);
+  consistency
+      ->add_option("--max-range", consistency_options.max_range_m,
+                   "returns beyond this are not used, m")
+      ->check(CLI::PositiveNumber);
+
   CLI11_PARSE(app, argc, argv);
   if (*node) return RunNode(robot, initial_pose, node->remaining());
+  if (*consistency) return RunConsistency(carmen, tums, consistency_options);
   return Run(carmen, out, timing, !no_loop, online, overrides);
 }

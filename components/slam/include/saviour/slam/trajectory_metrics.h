@@ -27,6 +27,11 @@ RelativeError RelativePoseError(const std::vector<Pose2>& reference,
                                 const std::vector<Pose2>& estimate, int step);
 double AbsoluteTrajectoryError(const std::vector<Pose2>& reference,
                                const std::vector<Pose2>& estimate);
+// `estimate` moved by the rigid SE(2) transform that best aligns its positions with the
+// reference's (least squares, as the ATE uses); headings turn with it. Paired by index; the
+// result has the estimate's length, and the pairs beyond the reference's length do not count.
+std::vector<Pose2> AlignTrajectory(const std::vector<Pose2>& reference,
+                                   const std::vector<Pose2>& estimate);
 
 // Parses TUM lines `t x y z qx qy qz qw` (yaw from qz, qw); '#' lines and short lines skipped.
 std::vector<TimedPose> ParseTum(const std::string& text);
