@@ -121,6 +121,7 @@ class Team : public simulator::SimulationListener {
   int mode(int k) const { return robots_[k].mode; }
   const ForceBreakdown& forces(int k) const { return robots_[k].forces; }
   double max_pose_error() const { return max_pose_error_; }
+  double pose_error(int k) const { return robots_[k].pose_error; }
   double final_pose_error() const {
     double worst = 0;
     for (const Robot& robot : robots_) worst = std::max(worst, robot.pose_error);
@@ -215,11 +216,12 @@ Result<ExplorationResult> RunExploration(simulator::World world,
         const ForceBreakdown& f = team.forces(k);
         std::fprintf(stderr,
                      "t=%.1f %s (%.2f, %.2f, %.2f) mode %d cmd (%.2f, %.2f) walls (%.2f, %.2f) "
-                     "uncleared (%.2f, %.2f) repellers (%.2f, %.2f) goal (%.2f, %.2f)\n",
+                     "uncleared (%.2f, %.2f) repellers (%.2f, %.2f) goal (%.2f, %.2f) "
+                     "pose_error %.2f\n",
                      t, sim.robot_id(k).c_str(), p.x_m, p.y_m, p.yaw_rad, team.mode(k),
                      team.commands()[k].linear_mps, team.commands()[k].angular_radps, f.walls.x(),
                      f.walls.y(), f.uncleared.x(), f.uncleared.y(), f.repellers.x(),
-                     f.repellers.y(), f.goal.x(), f.goal.y());
+                     f.repellers.y(), f.goal.x(), f.goal.y(), team.pose_error(k));
       }
     }
     while (next < due.size() && t >= due[next] - 1e-9) {

@@ -80,6 +80,8 @@ bool ApplyParameter(const std::string& assignment, ExplorationOptions* options,
       {"exploration.interior_cost_m", &n.exploration.interior_cost_m},
       {"exploration.frontier_radius_m", &n.exploration.frontier_radius_m},
       {"exploration.frontier_unknown_fraction", &n.exploration.frontier_unknown_fraction},
+      {"exploration.gain_radius_m", &n.exploration.gain_radius_m},
+      {"exploration.gain_cost_m", &n.exploration.gain_cost_m},
       {"safety_memory_m", &n.safety_memory_m},
       {"exploration.turn_cost_m_per_rad", &n.exploration.turn_cost_m_per_rad},
       {"max_speed_mps", &n.max_speed_mps},
@@ -123,7 +125,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "simulator seed");
   app.add_option("--csv", csv_path, "also write the rows as CSV here");
   app.add_option("--world-dir", world_dir, "where world names are looked up");
-  app.add_option("--trace", trace, "every this many simulated s, each robot's pose to stderr");
+  app.add_option("--trace", trace,
+                 "every this many simulated s, each robot's true pose, command, forces and SLAM "
+                 "position error to stderr");
   app.add_option("--goal", goal, "X Y: the field drives robot 1 there (GOAL order), no exploring")
       ->expected(2);
   app.add_option("-p,--param", parameters, "name:=value (navigator / frontier options)");

@@ -67,6 +67,7 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("exploration.grid.cell_m", &o.exploration.grid.cell_m);
   b.Bind("exploration.grid.inflation_m", &o.exploration.grid.inflation_m);
   b.Bind("exploration.extent_m", &o.exploration.extent_m);
+  b.Bind("exploration.grow_margin_m", &o.exploration.grow_margin_m);
   b.Bind("exploration.lookahead_m", &o.exploration.lookahead_m);
   b.Bind("exploration.progress_timeout_s", &o.exploration.progress_timeout_s);
   b.Bind("exploration.path_repulsion_max", &o.exploration.path_repulsion_max);
@@ -74,6 +75,8 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("exploration.interior_cost_m", &o.exploration.interior_cost_m);
   b.Bind("exploration.frontier_radius_m", &o.exploration.frontier_radius_m);
   b.Bind("exploration.frontier_unknown_fraction", &o.exploration.frontier_unknown_fraction);
+  b.Bind("exploration.gain_radius_m", &o.exploration.gain_radius_m);
+  b.Bind("exploration.gain_cost_m", &o.exploration.gain_cost_m);
   b.Bind("safety_memory_m", &o.safety_memory_m);
   b.Bind("exploration.turn_cost_m_per_rad", &o.exploration.turn_cost_m_per_rad);
   if (Status s = b.Apply(parameters, "navigation"); !s.ok()) return s;

@@ -40,6 +40,13 @@ void Navigator::SetScan(double angle_min, double angle_increment, const std::vec
       grid.width = grid.height = static_cast<int>(std::ceil(2 * half / grid.cell_m));
       grid_.emplace(grid);
     }
+    // A building larger than the first extent: grow by twice the margin, so growing is rare.
+    const Vec2 room = Vec2::Constant(options_.exploration.grow_margin_m);
+    int x, y;
+    if (!grid_->CellOf(pose_->position - room, &x, &y) ||
+        !grid_->CellOf(pose_->position + room, &x, &y)) {
+      grid_->GrowToCover(pose_->position - 2 * room, pose_->position + 2 * room);
+    }
     grid_->AddScan(*pose_, angle_min, angle_increment, ranges, range_max);
   }
   if (options_.scan_memory_s > 0 && pose_) {
@@ -302,7 +309,11 @@ std::optional<Vec2> Navigator::PlannedExploration(double time_s) {
                   !grid_->UnknownNear(cell, plan.frontier_radius_m, plan.frontier_unknown_fraction)
               ? plan.interior_cost_m
               : 0.0;
-      return turn_cost(grid_->Centre(cell)) + interior;
+      const double gain =
+          plan.gain_radius_m > 0 && plan.gain_cost_m > 0
+              ? plan.gain_cost_m * (1.0 - grid_->UnknownFraction(cell, plan.gain_radius_m))
+              : 0.0;
+      return turn_cost(grid_->Centre(cell)) + interior + gain;
     };
     auto mine = [&](int cell) {
       const double cost = any(cell);

@@ -201,12 +201,14 @@ TEST(NavigatorTest, ExploresTowardsUnclearedSpaceAndAvoidsAWallAhead) {
 // whose back edge (x = 0, 2.5 m behind) borders unknown ground; the unknown cells between its
 // 1-degree beams beyond 5.7 m are no edge. Returns force 4.
 Vec2 ExplorationPull(double turn_cost_m_per_rad, double teammate_margin_m,
-                     const std::optional<Vec2>& teammate, double interior_cost_m = 0) {
+                     const std::optional<Vec2>& teammate, double interior_cost_m = 0,
+                     double gain_cost_m = 0) {
   NavigatorOptions options = Options(Mode::kExplore);
   options.coverage.clear_range_m = 3.5;  // the geometry above
   options.exploration.turn_cost_m_per_rad = turn_cost_m_per_rad;
   options.exploration.teammate_margin_m = teammate_margin_m;
   options.exploration.interior_cost_m = interior_cost_m;
+  options.exploration.gain_cost_m = gain_cost_m;
   Navigator navigator(options);
   navigator.SetPose(Pose2{Vec2(0, 0), 0}, 0);
   Scan(&navigator, 20);
@@ -231,6 +233,16 @@ TEST(NavigatorTest, ExplorationPrefersCellsAtTheMapsEdgeByTheInteriorCost) {
   EXPECT_LT(edge.x(), -std::abs(edge.y())) << edge.transpose();
   const Vec2 still_inside = ExplorationPull(0, 1e12, std::nullopt, 0.5);
   EXPECT_GT(still_inside.x(), std::abs(still_inside.y())) << still_inside.transpose();
+}
+
+TEST(NavigatorTest, ExplorationPrefersTargetsWithMoreUnknownAroundByTheGainCost) {
+  // Within 3 m of the nearest cells (to the right) most of the grid is scanned; behind the
+  // robot, at the half-disc's back edge, half of it is unknown. Up to 20 m for a known
+  // neighbourhood outweighs the 2.3 m the edge is farther; up to 1 m does not.
+  const Vec2 unknown_behind = ExplorationPull(0, 1e12, std::nullopt, 0, 20);
+  EXPECT_LT(unknown_behind.x(), -std::abs(unknown_behind.y())) << unknown_behind.transpose();
+  const Vec2 still_nearest = ExplorationPull(0, 1e12, std::nullopt, 0, 1);
+  EXPECT_GT(still_nearest.x(), std::abs(still_nearest.y())) << still_nearest.transpose();
 }
 
 TEST(NavigatorTest, ExplorationLeavesCellsATeammateIsNearerTo) {

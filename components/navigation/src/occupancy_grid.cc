@@ -11,6 +11,9 @@ namespace {
 
 constexpr int kHitWeight = 3;
 constexpr int kLimit = 10;
+// GrowToCover stops here (400 m at 0.1 m cells, some 200 MB with a planner's scratch): a
+// pose estimate thrown kilometres off must not take the memory with it.
+constexpr int kMaxSideCells = 4000;
 
 std::vector<int> DiscOffsets(double radius_m, double cell_m) {
   std::vector<int> offsets;
@@ -64,10 +67,39 @@ void OccupancyGrid::Inflate(int index, int sign) {
 
 void OccupancyGrid::Observe(int index, int delta) {
   const bool was_occupied = Occupied(index);
+  if (!known_[index]) known_sums_stale_ = true;
   known_[index] = 1;
   value_[index] = static_cast<int8_t>(std::clamp(value_[index] + delta, -kLimit, kLimit));
   const bool occupied = Occupied(index);
   if (occupied != was_occupied) Inflate(index, occupied ? 1 : -1);
+}
+
+bool OccupancyGrid::GrowToCover(const Vec2& lo, const Vec2& hi) {
+  if (!lo.allFinite() || !hi.allFinite()) return false;
+  const auto cells_below = [&](double from, double to) {
+    return to < from ? static_cast<int>(std::ceil((from - to) / opt_.cell_m)) : 0;
+  };
+  const int left = cells_below(opt_.origin.x(), lo.x());
+  const int bottom = cells_below(opt_.origin.y(), lo.y());
+  const int right = cells_below(hi.x(), opt_.origin.x() + opt_.width * opt_.cell_m);
+  const int top = cells_below(hi.y(), opt_.origin.y() + opt_.height * opt_.cell_m);
+  if (left + bottom + right + top == 0) return false;
+  OccupancyGridOptions grown = opt_;
+  grown.origin -= opt_.cell_m * Vec2(left, bottom);
+  grown.width += left + right;
+  grown.height += bottom + top;
+  if (grown.width > kMaxSideCells || grown.height > kMaxSideCells) return false;
+  OccupancyGrid next(grown);
+  for (int y = 0; y < opt_.height; ++y) {
+    for (int x = 0; x < opt_.width; ++x) {
+      const int from = Index(x, y), to = next.Index(x + left, y + bottom);
+      next.known_[to] = known_[from];
+      next.value_[to] = value_[from];
+      if (Occupied(from)) next.Inflate(to, 1);  // again: some of it fell outside before
+    }
+  }
+  *this = std::move(next);
+  return true;
 }
 
 void OccupancyGrid::AddScan(const Pose2& pose, double angle_min, double angle_increment,
@@ -104,6 +136,29 @@ bool OccupancyGrid::UnknownNear(int index, double radius_m, double fraction) con
     }
   }
   return false;
+}
+
+double OccupancyGrid::UnknownFraction(int index, double radius_m) const {
+  const int w = opt_.width, h = opt_.height, stride = w + 1;
+  if (known_sums_stale_) {
+    known_sums_.assign(static_cast<size_t>(stride) * (h + 1), 0);
+    for (int y = 0; y < h; ++y) {
+      int32_t row = 0;
+      for (int x = 0; x < w; ++x) {
+        row += known_[Index(x, y)];
+        known_sums_[(y + 1) * stride + x + 1] = known_sums_[y * stride + x + 1] + row;
+      }
+    }
+    known_sums_stale_ = false;
+  }
+  const int reach = static_cast<int>(std::ceil(radius_m / opt_.cell_m));
+  const int cx = index % w, cy = index / w;
+  const int x0 = std::max(0, cx - reach), x1 = std::min(w, cx + reach + 1);
+  const int y0 = std::max(0, cy - reach), y1 = std::min(h, cy + reach + 1);
+  const int32_t known = known_sums_[y1 * stride + x1] - known_sums_[y0 * stride + x1] -
+                        known_sums_[y1 * stride + x0] + known_sums_[y0 * stride + x0];
+  const double side = 2.0 * reach + 1.0;
+  return 1.0 - static_cast<double>(known) / (side * side);
 }
 
 void OccupancyGrid::AppendOccupiedNear(const Pose2& pose, double radius_m,

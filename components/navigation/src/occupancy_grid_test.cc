@@ -85,13 +85,59 @@ TEST(OccupancyGridTest, UnknownNearCountsTheSquareAroundACellAndTheOutsideAsUnkn
   // At the grid's edge the three cells outside it count too: 7 of 9.
   EXPECT_TRUE(grid.UnknownNear(at_the_border, 0.1, 0.75));
   EXPECT_FALSE(grid.UnknownNear(at_the_border, 0.1, 0.8));
+  // The same squares as fractions.
+  EXPECT_DOUBLE_EQ(grid.UnknownFraction(inside, 0.1), 6.0 / 9.0);
+  EXPECT_DOUBLE_EQ(grid.UnknownFraction(at_the_border, 0.1), 7.0 / 9.0);
+  // 0.5 m: 11 x 11 cells around (5, 5), the 10 of the row known.
+  EXPECT_DOUBLE_EQ(grid.UnknownFraction(inside, 0.5), 111.0 / 121.0);
+  // A second beam along y = 0.65 is learnt: the table is rebuilt.
+  grid.AddScan(Pose2{Vec2(0.05, 0.65), 0}, 0.0, 1.0, {0.9f}, 5.0);
+  EXPECT_DOUBLE_EQ(grid.UnknownFraction(inside, 0.1), 3.0 / 9.0);
+}
+
+TEST(OccupancyGridTest, GrowsByWholeCellsKeepingWhatItKnows) {
+  OccupancyGridOptions options = SmallGrid();
+  options.origin = Vec2(0, 0);
+  options.width = 20;
+  options.height = 20;
+  OccupancyGrid grid(options);
+  // A return 0.05 m inside the left edge: its inflation reached past the edge.
+  grid.AddScan(Pose2{Vec2(1.05, 1.05), M_PI}, 0.0, 1.0, {1.0f}, 5.0);
+  const Vec2 wall(0.05, 1.05), free(0.55, 1.05);
+  int x, y;
+  ASSERT_TRUE(grid.CellOf(wall, &x, &y));
+  ASSERT_TRUE(grid.Occupied(grid.Index(x, y)));
+
+  EXPECT_FALSE(grid.GrowToCover(Vec2(0.5, 0.5), Vec2(1.5, 1.5)));  // already inside
+  ASSERT_TRUE(grid.GrowToCover(Vec2(-1.0, -0.25), Vec2(1.0, 2.5)));
+  EXPECT_EQ(grid.width(), 30);   // 10 cells more on the left
+  EXPECT_EQ(grid.height(), 28);  // 3 below, 5 above
+  EXPECT_NEAR(grid.options().origin.x(), -1.0, 1e-9);
+  EXPECT_NEAR(grid.options().origin.y(), -0.3, 1e-9);
+  ASSERT_TRUE(grid.CellOf(wall, &x, &y));
+  EXPECT_TRUE(grid.Occupied(grid.Index(x, y)));
+  EXPECT_LT((grid.Centre(grid.Index(x, y)) - wall).norm(), 1e-9);  // the same cell
+  ASSERT_TRUE(grid.CellOf(free, &x, &y));
+  EXPECT_TRUE(grid.Free(grid.Index(x, y)));
+  // The inflation now reaches into the new cells left of the old edge.
+  ASSERT_TRUE(grid.CellOf(Vec2(-0.25, 1.05), &x, &y));
+  EXPECT_TRUE(grid.Blocked(grid.Index(x, y)));
+  EXPECT_FALSE(grid.Known(grid.Index(x, y)));
+  // A planner's scratch sized for the old grid still works.
+  PlannerScratch scratch;
+  std::vector<Vec2> path;
+  double length = 0;
+  EXPECT_LT(PlanToNearest(
+                grid, Vec2(1.05, 1.05), [](int) { return false; }, 3.0, &scratch, &path, &length),
+            0);
+  EXPECT_FALSE(grid.GrowToCover(Vec2(-1e6, 0), Vec2(0, 0)));  // beyond 4000 cells a side
 }
 
 TEST(PlanToNearestTest, LeadsThroughAGapTheRobotFitsAndNotThroughOneItDoesNot) {
   for (const double gap : {1.2, 0.5}) {
     OccupancyGrid grid(SmallGrid());
     // Seen from two places below the wall, so the far side is known through the gap.
-    for (const Vec2 from : {Vec2(0, 0), Vec2(-0.5, -0.5), Vec2(0.5, -0.5)}) {
+    for (const Vec2& from : {Vec2(0, 0), Vec2(-0.5, -0.5), Vec2(0.5, -0.5)}) {
       for (int i = 0; i < 3; ++i) {
         grid.AddScan(Pose2{from, 0}, -M_PI, M_PI / 180, WallWithGapScan(from, gap), 20.0);
       }
@@ -110,7 +156,9 @@ TEST(PlanToNearestTest, LeadsThroughAGapTheRobotFitsAndNotThroughOneItDoesNot) {
       EXPECT_LT((path.front() - Vec2(0, 0)).norm(), 0.1);
       EXPECT_GT(path.back().y(), 3.0);
       for (const Vec2& p : path) {
-        if (std::abs(p.y() - 1.0) < 0.1) EXPECT_LT(std::abs(p.x()), 0.6) << "through the gap";
+        if (std::abs(p.y() - 1.0) < 0.1) {
+          EXPECT_LT(std::abs(p.x()), 0.6) << "through the gap";
+        }
       }
       EXPECT_GE(length, 3.0);
     } else {
@@ -123,7 +171,7 @@ TEST(PlanToNearestTest, LeadsThroughAGapTheRobotFitsAndNotThroughOneItDoesNot) {
 
 TEST(PlanToNearestTest, AStartInsideTheInflationGetsOutButNotThroughAGapItDoesNotFit) {
   OccupancyGrid grid(SmallGrid());
-  for (const Vec2 from : {Vec2(0, 0), Vec2(-0.5, -0.5), Vec2(0.5, -0.5)}) {
+  for (const Vec2& from : {Vec2(0, 0), Vec2(-0.5, -0.5), Vec2(0.5, -0.5)}) {
     for (int i = 0; i < 3; ++i) {
       grid.AddScan(Pose2{from, 0}, -M_PI, M_PI / 180, WallWithGapScan(from, 0.5), 20.0);
     }
@@ -206,7 +254,9 @@ TEST(OccupancyGridTest, PlansThroughUnknownCellsOnlyWhenAskedAndNeverThroughWall
             target);
   // Out through the gap, not across the wall: the path crosses y = 1 within it.
   for (size_t i = 1; i < path.size(); ++i) {
-    if (path[i - 1].y() < 1.0 && path[i].y() >= 1.0) EXPECT_LT(std::abs(path[i].x()), 1.0);
+    if (path[i - 1].y() < 1.0 && path[i].y() >= 1.0) {
+      EXPECT_LT(std::abs(path[i].x()), 1.0);
+    }
   }
   EXPECT_GT(length, (Vec2(4.05, 3.05)).norm());
 }

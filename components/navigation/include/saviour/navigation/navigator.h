@@ -47,7 +47,8 @@ struct Order {
 struct ExplorationPlanOptions {
   bool enabled = true;
   OccupancyGridOptions grid;     // cell, inflation and near radius; origin and size are set here
-  double extent_m = 120.0;       // the grid's side, centred on the first pose
+  double extent_m = 120.0;       // the grid's first side, centred on the first pose; it grows
+  double grow_margin_m = 20.0;   // to keep this much room around the robot (past laser range)
   double replan_period_s = 1.0;  // and whenever the target is cleared
   double lookahead_m = 0.8;
   double near_cost = 3.0;  // extra cost per step next to obstacles: keeps to the middle
@@ -67,15 +68,20 @@ struct ExplorationPlanOptions {
   double turn_cost_m_per_rad = 2.0;
   // And this much more for a cell inside the map: an uncleared cell at its edge clears it and
   // shows new ground on the way, one inside clears only itself. 0: every uncleared cell alike.
-  // 3 leads the frontier baseline at 10 minutes in every benchmark case; 0 is faster in the
-  // office's first minutes, 6 in the collapsed building's (docs/PERFORMANCE.md).
-  double interior_cost_m = 3.0;
+  // 30 (more than most paths): the edge first, then what the camera left inside; 3 cleared
+  // more on the way but explored slower than the frontier baseline (docs/PERFORMANCE.md).
+  double interior_cost_m = 30.0;
   // A cell is at the edge when at least this fraction of the grid cells within
   // frontier_radius_m (a square) is unknown: the unknown cells between diverging beams far
   // from the scanner, or behind a wall the target keeps its inflation distance from, are
   // fewer than that.
   double frontier_radius_m = 0.5;
   double frontier_unknown_fraction = 0.25;
+  // And up to gain_cost_m more for a cell with little unknown within gain_radius_m (a square):
+  // gain_cost_m times the known fraction there, so a frontier onto a large unseen area comes
+  // before a pocket behind a box. 0: off.
+  double gain_radius_m = 3.0;
+  double gain_cost_m = 20.0;
 };
 
 struct NavigatorOptions {

@@ -33,6 +33,11 @@ class OccupancyGrid {
   void AddScan(const Pose2& pose, double angle_min, double angle_increment,
                const std::vector<float>& ranges, double range_max);
 
+  // Extends the grid by whole cells (every cell keeps its centre and state) so that it covers
+  // the box [lo, hi]. Returns whether it grew; not beyond 4000 cells a side. Indices change;
+  // a PlannerScratch resets itself.
+  bool GrowToCover(const Vec2& lo, const Vec2& hi);
+
   bool Inside(int x, int y) const { return x >= 0 && y >= 0 && x < opt_.width && y < opt_.height; }
   int Index(int x, int y) const { return y * opt_.width + x; }
   bool CellOf(const Vec2& point, int* x, int* y) const;
@@ -53,6 +58,10 @@ class OccupancyGrid {
   // Whether at least `fraction` of the cells within radius_m of cell `index` in x and y (a
   // square) are unknown; cells outside the grid count as unknown. Stops counting once they are.
   bool UnknownNear(int index, double radius_m, double fraction) const;
+  // The fraction of the cells within radius_m of cell `index` in x and y (a square) that are
+  // unknown, counting cells outside the grid as unknown. O(1): a summed-area table of the known
+  // cells, rebuilt on the first call after the grid learnt a cell.
+  double UnknownFraction(int index, double radius_m) const;
   const OccupancyGridOptions& options() const { return opt_; }
   int width() const { return opt_.width; }
   int height() const { return opt_.height; }
@@ -66,6 +75,8 @@ class OccupancyGrid {
   std::vector<uint8_t> known_;
   std::vector<uint16_t> blocked_, near_;
   std::vector<int> inflation_offsets_, near_offsets_;  // (dx, dy) pairs within the radii
+  mutable std::vector<int32_t> known_sums_;  // (width + 1) x (height + 1), for UnknownFraction
+  mutable bool known_sums_stale_ = true;
 };
 
 // What a search keeps between calls on one grid, so a replan only resets what the last wrote.
