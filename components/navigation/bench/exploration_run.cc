@@ -33,7 +33,7 @@ class Team : public simulator::SimulationListener {
       const simulator::Pose2& start = sim.start_pose(k);
       robot.map_from_odom = slam::Pose2(start.x_m, start.y_m, start.yaw_rad);
       if (options.pose == PoseSource::kSlam) {
-        robot.slam = std::make_unique<slam::SegmentSlam>(slam::CreateSegmentSlamOptions());
+        robot.slam = std::make_unique<slam::SegmentSlam>(options.slam);
       }
       if (options.explorer == Explorer::kField) {
         robot.navigator = std::make_unique<Navigator>(options.navigator);

@@ -16,6 +16,7 @@
 #include "saviour/dds/status.h"
 #include "saviour/navigation/navigator.h"
 #include "saviour/simulator/world.h"
+#include "saviour/slam/segment_slam.h"
 
 namespace saviour::navigation {
 
@@ -30,6 +31,7 @@ struct ExplorationOptions {
   double duration_s = 600;
   std::vector<double> sample_times_s = {60, 120, 300, 600};
   NavigatorOptions navigator;
+  slam::SegmentSlamOptions slam = slam::CreateSegmentSlamOptions();  // with PoseSource::kSlam
   // Set: the field's robots are ordered to this goal (GOAL order) instead of exploring, and
   // the run ends when robot 1 is within goal_tolerance_m of it (truth).
   std::optional<Vec2> goal;

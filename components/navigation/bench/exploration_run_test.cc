@@ -43,6 +43,16 @@ TEST(ExplorationRunTest, IsDeterministic) {
   EXPECT_EQ(a.value().max_pose_error_m, b.value().max_pose_error_m);
 }
 
+TEST(ExplorationRunTest, EveryRobotsSlamTakesTheGivenOptions) {
+  auto options = Short(Explorer::kFrontier, PoseSource::kSlam, 2, 30);
+  auto defaults = RunExploration(TestRoom(), options);
+  options.slam.line.min_points = 1000;  // only the clutter pass's short segments are left
+  auto other = RunExploration(TestRoom(), options);
+  ASSERT_TRUE(defaults.ok() && other.ok());
+  // Runs are deterministic (above), so a different estimate is the option at work.
+  EXPECT_NE(other.value().max_pose_error_m, defaults.value().max_pose_error_m);
+}
+
 // The U-trap (tests/data/navigation/u_trap.yaml): the goal lies behind a U open towards the
 // robot, the straight line leads into the pocket. The repellers and the stuck escape must get
 // it out and round; nothing may be hit on the way.

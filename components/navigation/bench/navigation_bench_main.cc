@@ -4,6 +4,7 @@
 //   saviour navigation-bench [--worlds office,collapsed_building] [--robots 1,2,4]
 //       [--explorers field,frontier] [--pose slam|truth] [--minutes 10] [--seed 1]
 //       [--csv out.csv] [--world-dir launch_configs/worlds] [-p field.walls.gain:=0.02 ...]
+//       [-p slam.loop_max_shift_per_m:=0.02 ...]
 //
 // Prints one table row per (world, robots, explorer) and, with --csv, the same as CSV.
 #include <CLI/CLI.hpp>
@@ -15,6 +16,7 @@
 
 #include "exploration_run.h"
 #include "saviour/simulator/world_file.h"
+#include "saviour/slam/slam_option_names.h"
 
 namespace {
 
@@ -22,6 +24,7 @@ using saviour::navigation::ExplorationOptions;
 using saviour::navigation::ExplorationResult;
 using saviour::navigation::Explorer;
 using saviour::navigation::PoseSource;
+using saviour::slam::SetSlamOption;
 
 std::vector<std::string> Split(const std::string& text) {
   std::vector<std::string> parts;
@@ -49,6 +52,13 @@ bool ApplyParameter(const std::string& assignment, ExplorationOptions* options,
     }
   } catch (const std::exception&) {
     *error = "'" + name + "': not a finite number (for no cap use a large one, 1e12)";
+    return false;
+  }
+  // Every robot's SLAM: the names of `saviour slam run --set` (slam_option_names.h).
+  const std::string slam_prefix = "slam.";
+  if (name.rfind(slam_prefix, 0) == 0) {
+    if (SetSlamOption(name.substr(slam_prefix.size()), value, &options->slam)) return true;
+    *error = "unknown parameter '" + name + "'; SLAM options are those of saviour slam run --set";
     return false;
   }
   auto& n = options->navigator;
@@ -130,7 +140,8 @@ int main(int argc, char** argv) {
                  "position error to stderr");
   app.add_option("--goal", goal, "X Y: the field drives robot 1 there (GOAL order), no exploring")
       ->expected(2);
-  app.add_option("-p,--param", parameters, "name:=value (navigator / frontier options)");
+  app.add_option("-p,--param", parameters,
+                 "name:=value (navigator / frontier options; slam.NAME: every robot's SLAM)");
   bool deaf = false;
   app.add_flag("--no-teammates", deaf,
                "the fields do not hear their teammates' positions (they do in missions)");
