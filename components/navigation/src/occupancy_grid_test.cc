@@ -17,6 +17,15 @@ OccupancyGridOptions SmallGrid() {
   return options;
 }
 
+// 20 x 20 cells of 0.1 m from the origin: small enough to count cells by hand.
+OccupancyGridOptions TwoMetreGrid() {
+  OccupancyGridOptions options = SmallGrid();
+  options.origin = Vec2(0, 0);
+  options.width = 20;
+  options.height = 20;
+  return options;
+}
+
 int CellAt(const OccupancyGrid& grid, double x, double y) {
   int cx, cy;
   EXPECT_TRUE(grid.CellOf(Vec2(x, y), &cx, &cy));
@@ -71,11 +80,7 @@ TEST(OccupancyGridTest, BadInputIsIgnored) {
 }
 
 TEST(OccupancyGridTest, UnknownNearCountsTheSquareAroundACellAndTheOutsideAsUnknown) {
-  OccupancyGridOptions options = SmallGrid();
-  options.origin = Vec2(0, 0);
-  options.width = 20;
-  options.height = 20;
-  OccupancyGrid grid(options);
+  OccupancyGrid grid(TwoMetreGrid());
   // One beam along y = 0.55 leaves the row of cells at y index 5 known and free, x 0-9.
   grid.AddScan(Pose2{Vec2(0.05, 0.55), 0}, 0.0, 1.0, {0.9f}, 5.0);
   const int inside = grid.Index(5, 5), at_the_border = grid.Index(0, 5);
@@ -96,11 +101,7 @@ TEST(OccupancyGridTest, UnknownNearCountsTheSquareAroundACellAndTheOutsideAsUnkn
 }
 
 TEST(OccupancyGridTest, GrowsByWholeCellsKeepingWhatItKnows) {
-  OccupancyGridOptions options = SmallGrid();
-  options.origin = Vec2(0, 0);
-  options.width = 20;
-  options.height = 20;
-  OccupancyGrid grid(options);
+  OccupancyGrid grid(TwoMetreGrid());
   // A return 0.05 m inside the left edge: its inflation reached past the edge.
   grid.AddScan(Pose2{Vec2(1.05, 1.05), M_PI}, 0.0, 1.0, {1.0f}, 5.0);
   const Vec2 wall(0.05, 1.05), free(0.55, 1.05);
