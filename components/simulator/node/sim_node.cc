@@ -1,6 +1,7 @@
 #include "sim_node.h"
 
 #include <chrono>
+#include <cmath>
 #include <thread>
 
 #include "conversion.h"
@@ -188,6 +189,19 @@ void SimNode::OnRadio(int64_t stamp_ns, const std::vector<float>& signal_dbm,
 
 void SimNode::OnGroundTruth(int64_t stamp_ns) {
   Report(ground_truth_->Publish(ToGroundTruth(*simulation_, stamp_ns)), "ground_truth");
+}
+
+void SimNode::OnContact(int robot, int64_t stamp_ns) {
+  // What a user chasing a collision needs: where, how fast, and how stale the command was
+  // (the watchdog holds a command for command_timeout_s).
+  const DriveState& truth = simulation_->truth(robot);
+  const VelocityCommand& command = simulation_->command(robot);
+  domains_[0].node->logger().Warn(
+      "contact {}: {} at t={:.2f} s, ({:.2f}, {:.2f}) heading {:.0f} deg, commanded {:.2f} m/s "
+      "{:.2f} rad/s {:.2f} s ago",
+      truth.collisions, simulation_->robot_id(robot), stamp_ns * 1e-9, truth.pose.x_m,
+      truth.pose.y_m, truth.pose.yaw_rad * 180 / M_PI, command.linear_mps, command.angular_radps,
+      (stamp_ns - simulation_->command_time_ns(robot)) * 1e-9);
 }
 
 }  // namespace saviour::simulator

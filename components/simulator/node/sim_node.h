@@ -43,6 +43,7 @@ class SimNode : public SimulationListener {
   void OnRadio(int64_t stamp_ns, const std::vector<float>& signal_dbm,
                const std::vector<float>& delivery_ratio) override;
   void OnGroundTruth(int64_t stamp_ns) override;
+  void OnContact(int robot, int64_t stamp_ns) override;
 
  private:
   struct Domain {

@@ -197,8 +197,10 @@ void Simulation::Step(SimulationListener* listener) {
         !robot.battery.empty()) {
       command = robot.command;
     }
+    const uint32_t contacts = robot.drive.collisions;
     const WheelMotion wheels =
         StepDiffDrive(options_.drive, command, dt, index_, OtherRobots(k), &robot.drive);
+    if (robot.drive.collisions != contacts && listener) listener->OnContact(k, time_ns_ + step_ns_);
     robot.odometry.Update(wheels, dt, &robot.rng);
     robot.battery.Drain(dt, robot.drive.linear_mps, robot.drive.angular_radps);
   }

@@ -27,6 +27,7 @@ World Room() {
 // Records everything a run produces.
 struct Recorder : SimulationListener {
   int clocks = 0, scans = 0, odometry = 0, batteries = 0, radios = 0, truths = 0;
+  std::vector<std::pair<int, int64_t>> contacts;  // robot, stamp
   std::vector<std::vector<float>> scan_data;
   std::vector<double> odometry_x;
   std::vector<std::vector<float>> signals;
@@ -45,6 +46,7 @@ struct Recorder : SimulationListener {
     signals.push_back(s);
   }
   void OnGroundTruth(int64_t) override { ++truths; }
+  void OnContact(int robot, int64_t stamp_ns) override { contacts.emplace_back(robot, stamp_ns); }
 };
 
 void Drive(Simulation& sim, Recorder* recorder, int steps) {
@@ -124,11 +126,18 @@ TEST(SimulationTest, DrivingIntoTheWallIsACollision) {
   SimulationOptions options;
   options.odometry = {0, 0, 0, 0, 0};  // odometry = what the wheels did
   auto sim = Simulation::Create(Room(), options).value();
+  Recorder recorder;
   for (int i = 0; i < 1000; ++i) {
     sim->SetCommand(0, {0.7, 0});  // robot1 at (2, 4) heading to the wall at x = 5
-    sim->Step(nullptr);
+    sim->Step(&recorder);
   }
   EXPECT_EQ(sim->truth(0).collisions, 1u);
+  // Reported once, when it began: 2.65 m at 0.7 m/s after accelerating, a little over 3.8 s.
+  ASSERT_EQ(recorder.contacts.size(), 1u);
+  EXPECT_EQ(recorder.contacts[0].first, 0);
+  EXPECT_GT(recorder.contacts[0].second, 3'780'000'000);
+  EXPECT_LT(recorder.contacts[0].second, 4'500'000'000);
+  EXPECT_EQ(sim->command(0).linear_mps, 0.7);
   // Stopped at its radius from the wall's face, half the wall's thickness short of its line.
   EXPECT_NEAR(sim->truth(0).pose.x_m, 5 - 0.05 - 0.3, 0.01);
   // Odometry kept counting while the wheels slipped against the wall.

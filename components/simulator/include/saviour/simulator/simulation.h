@@ -68,6 +68,9 @@ class SimulationListener {
                        const std::vector<float>& /*delivery_ratio*/) {}
   // Read the truth from the simulation (truth(), world(), explored_area_m2()).
   virtual void OnGroundTruth(int64_t /*stamp_ns*/) {}
+  // A robot touched a wall or another robot in this step (one call per contact event, as
+  // DriveState::collisions counts them); truth(), command() and command_time_ns() say how.
+  virtual void OnContact(int /*robot*/, int64_t /*stamp_ns*/) {}
 };
 
 // Checks rates, step, limits and laser options; an error names the bad field.
@@ -98,6 +101,9 @@ class Simulation {
   const std::string& robot_id(int robot) const { return robots_[robot].id; }
   const Pose2& start_pose(int robot) const { return robots_[robot].start; }
   const DriveState& truth(int robot) const { return robots_[robot].drive; }
+  // The velocity command in force and when it was given (-1: none yet).
+  const VelocityCommand& command(int robot) const { return robots_[robot].command; }
+  int64_t command_time_ns(int robot) const { return robots_[robot].command_time_ns; }
   const Odometry& odometry(int robot) const { return robots_[robot].odometry; }
   const Battery& battery(int robot) const { return robots_[robot].battery; }
   // Robot ids, then "station": the order of radio matrices.
