@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 #include <memory>
 #include <optional>
 
@@ -25,9 +26,12 @@ std::vector<Segment2> AliveSegments(const slam::SegmentMap& map) {
 class Team : public simulator::SimulationListener {
  public:
   Team(const simulator::Simulation& sim, const ExplorationOptions& options)
-      : sim_(sim), hear_teammates_(options.hear_teammates) {
+      : sim_(sim),
+        hear_teammates_(options.hear_teammates),
+        command_latency_s_(options.command_latency_s) {
     const int n = sim.robot_count();
     commands_.resize(n);
+    command_counts_.resize(n, 0);
     for (int k = 0; k < n; ++k) {
       Robot robot;
       const simulator::Pose2& start = sim.start_pose(k);
@@ -105,19 +109,24 @@ class Team : public simulator::SimulationListener {
         }
       }
       navigator.SetPose(pose, t);
-      navigator.SetScan(angle_min, increment, ranges, range_max);
-      const NavigationOutput out = navigator.Update(t);
+      navigator.SetScan(angle_min, increment, ranges, range_max, t);
+      // Its command reaches the base command_latency_s later: as if computed then.
+      const NavigationOutput out = navigator.Update(t + command_latency_s_);
       commands_[k] = {out.linear_mps, out.angular_rps};
+      ++command_counts_[k];
       robot.mode = static_cast<int>(out.mode);
       robot.forces = out.forces;
     } else {
       const FrontierCommand out =
           robot.frontier->Update(pose, angle_min, increment, ranges, range_max, t);
       commands_[k] = {out.linear_mps, out.angular_rps};
+      ++command_counts_[k];
     }
   }
 
   const std::vector<simulator::VelocityCommand>& commands() const { return commands_; }
+  // How many commands robot k has computed so far (one per scan).
+  uint64_t command_count(int k) const { return command_counts_[k]; }
   int mode(int k) const { return robots_[k].mode; }
   const ForceBreakdown& forces(int k) const { return robots_[k].forces; }
   double max_pose_error() const { return max_pose_error_; }
@@ -144,8 +153,10 @@ class Team : public simulator::SimulationListener {
   };
   const simulator::Simulation& sim_;
   bool hear_teammates_;
+  double command_latency_s_;
   std::vector<Robot> robots_;
   std::vector<simulator::VelocityCommand> commands_;
+  std::vector<uint64_t> command_counts_;
   double max_pose_error_ = 0;
 };
 
@@ -159,6 +170,9 @@ Result<ExplorationResult> RunExploration(simulator::World world,
   }
   if (!(options.duration_s > 0) || !std::isfinite(options.duration_s)) {
     return Status::Error("duration must be a positive number of seconds");
+  }
+  if (!(options.command_latency_s >= 0) || !(options.command_latency_s < 1)) {
+    return Status::Error("command latency must be in [0, 1) s");
   }
   simulator::SimulationOptions sim_options;
   sim_options.robots = options.robots;
@@ -187,6 +201,10 @@ Result<ExplorationResult> RunExploration(simulator::World world,
   std::sort(due.begin(), due.end());
   size_t next = 0;
   std::vector<uint32_t> seen_collisions(static_cast<size_t>(sim.robot_count()), 0);
+  // Commands on their way to each base: when they arrive, and what they say.
+  std::vector<std::deque<std::pair<double, simulator::VelocityCommand>>> in_flight(
+      static_cast<size_t>(sim.robot_count()));
+  std::vector<uint64_t> sent(static_cast<size_t>(sim.robot_count()), 0);
   const int64_t end_ns = static_cast<int64_t>(std::llround(run.duration_s * 1e9));
   while (sim.time_ns() < end_ns) {
     sim.Step(&team);
@@ -202,7 +220,14 @@ Result<ExplorationResult> RunExploration(simulator::World world,
                       team.commands()[k].angular_radps);
         result.collision_events.push_back(line);
       }
-      sim.SetCommand(k, team.commands()[k]);
+      if (team.command_count(k) != sent[k]) {
+        sent[k] = team.command_count(k);
+        in_flight[k].emplace_back(t + run.command_latency_s, team.commands()[k]);
+      }
+      while (!in_flight[k].empty() && in_flight[k].front().first <= t + 1e-9) {
+        sim.SetCommand(k, in_flight[k].front().second);
+        in_flight[k].pop_front();
+      }
     }
     if (run.goal && result.goal_reached_s < 0 &&
         (sim.truth(0).pose.position() - *run.goal).norm() < run.goal_tolerance_m) {

@@ -40,6 +40,10 @@ struct ExplorationOptions {
   // As routing delivers RobotStatus in a mission: every second each field hears its
   // teammates' estimated positions (robot repulsion, shared exploration).
   bool hear_teammates = true;
+  // How long after its scan a command reaches the base. 0: at once, as nothing real does; in
+  // real processes the newest scan is 0-0.1 s old when the 10 Hz control step runs, plus the
+  // transport both ways (NavigationNodeCounters::max_scan_age_s measures it).
+  double command_latency_s = 0;
   FrontierExplorerOptions frontier;  // grid bounds are filled in from the world
 };
 

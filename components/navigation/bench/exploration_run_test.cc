@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 #include "saviour/simulator/world_file.h"
@@ -29,6 +30,23 @@ ExplorationOptions Short(Explorer explorer, PoseSource pose, int robots, double 
 TEST(ExplorationRunTest, RejectsBadOptions) {
   EXPECT_FALSE(RunExploration(TestRoom(), Short(Explorer::kField, PoseSource::kTruth, 0, 10)).ok());
   EXPECT_FALSE(RunExploration(TestRoom(), Short(Explorer::kField, PoseSource::kTruth, 1, -1)).ok());
+  for (double latency : {-0.1, 1.0, std::nan("")}) {
+    auto options = Short(Explorer::kField, PoseSource::kTruth, 1, 10);
+    options.command_latency_s = latency;
+    EXPECT_FALSE(RunExploration(TestRoom(), options).ok()) << latency;
+  }
+}
+
+TEST(ExplorationRunTest, CommandsReachTheBasesAfterTheLatency) {
+  auto options = Short(Explorer::kField, PoseSource::kTruth, 2, 30);
+  auto at_once = RunExploration(TestRoom(), options);
+  options.command_latency_s = 0.3;
+  auto late = RunExploration(TestRoom(), options);
+  ASSERT_TRUE(at_once.ok() && late.ok());
+  // Runs are deterministic, so another course is the latency at work; the safety layer
+  // allows for it (Navigator's scan age), so it still hits nothing.
+  EXPECT_NE(late.value().samples[0].explored_m2, at_once.value().samples[0].explored_m2);
+  EXPECT_EQ(late.value().collisions, 0);
 }
 
 TEST(ExplorationRunTest, IsDeterministic) {

@@ -142,6 +142,11 @@ int main(int argc, char** argv) {
       ->expected(2);
   app.add_option("-p,--param", parameters,
                  "name:=value (navigator / frontier options; slam.NAME: every robot's SLAM)");
+  double latency = 0;
+  app.add_option("--latency", latency,
+                 "seconds from a scan to its command reaching the base (0: at once; real "
+                 "processes: about 0.1)")
+      ->check(CLI::Range(0.0, 0.99));
   bool deaf = false;
   app.add_flag("--no-teammates", deaf,
                "the fields do not hear their teammates' positions (they do in missions)");
@@ -153,6 +158,7 @@ int main(int argc, char** argv) {
   base.duration_s = minutes * 60;
   base.trace_period_s = trace;
   base.hear_teammates = !deaf;
+  base.command_latency_s = latency;
   if (goal.size() == 2) base.goal = saviour::navigation::Vec2(goal[0], goal[1]);
   base.sample_times_s.clear();
   for (double m : {1.0, 2.0, 5.0, 10.0}) {

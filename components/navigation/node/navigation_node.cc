@@ -1,6 +1,8 @@
 #include "navigation_node.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <sstream>
 
 #include "conversion.h"
@@ -153,7 +155,9 @@ void NavigationNode::OnScan(const sensor_msgs::msg::LaserScan& msg) {
     return Bad("scan without a valid geometry");
   }
   ++counters_.scans;
-  navigator_.SetScan(msg.angle_min(), msg.angle_increment(), msg.ranges(), msg.range_max());
+  scan_stamp_s_ = static_cast<double>(dds::StampToNs(msg.header().stamp())) * 1e-9;
+  navigator_.SetScan(msg.angle_min(), msg.angle_increment(), msg.ranges(), msg.range_max(),
+                     scan_stamp_s_);
   // Self-detected contact: a return inside the robot's disc.
   bool contact = false;
   for (float range : msg.ranges()) {
@@ -202,7 +206,13 @@ void NavigationNode::OnTeammate(const saviour_msgs::msg::RobotStatus& msg) {
 }
 
 void NavigationNode::Control() {
-  last_output_ = navigator_.Update(Now());
+  const double now = Now();
+  if (std::isfinite(scan_stamp_s_)) {
+    const double age = now - scan_stamp_s_;
+    counters_.max_scan_age_s = std::max(counters_.max_scan_age_s, age);
+    if (age > options_.navigator.safety.reaction_time_s) ++counters_.stale_scan_controls;
+  }
+  last_output_ = navigator_.Update(now);
   if (last_output_.safety_limited) ++counters_.safety_stops;
   geometry_msgs::msg::Twist twist;
   twist.linear().x(last_output_.linear_mps);
@@ -251,10 +261,11 @@ std::string NavigationNode::Summary() const {
   out << "scans " << counters_.scans << ", poses " << counters_.poses << ", commands "
       << counters_.commands << ", cmd_vel " << counters_.cmd_vel_sent << ", safety stops "
       << counters_.safety_stops << ", bad inputs " << counters_.bad_inputs
-      << ", self-detected collisions " << counters_.collisions << ", repellers "
-      << navigator_.repellers().size() << ", cleared "
-      << static_cast<int>(100 * navigator_.coverage().cleared_fraction()) << " % of "
-      << navigator_.coverage().traversable_cells() << " traversable cells\n";
+      << ", self-detected collisions " << counters_.collisions << ", scan age max "
+      << counters_.max_scan_age_s << " s (" << counters_.stale_scan_controls
+      << " controls over the reaction time), repellers " << navigator_.repellers().size()
+      << ", cleared " << static_cast<int>(100 * navigator_.coverage().cleared_fraction())
+      << " % of " << navigator_.coverage().traversable_cells() << " traversable cells\n";
   return out.str();
 }
 

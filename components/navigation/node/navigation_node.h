@@ -6,6 +6,7 @@
 #ifndef SAVIOUR_NAVIGATION_NODE_NAVIGATION_NODE_H_
 #define SAVIOUR_NAVIGATION_NODE_NAVIGATION_NODE_H_
 
+#include <cmath>
 #include <map>
 #include <memory>
 #include <string>
@@ -26,6 +27,10 @@ struct NavigationNodeCounters {
   int cmd_vel_sent = 0;
   int safety_stops = 0;  // control steps the safety layer cut the speed in
   uint32_t collisions = 0;
+  // How old the newest scan was when a command was computed (sim time): the latency the
+  // safety layer's reaction time must cover.
+  double max_scan_age_s = 0;
+  int stale_scan_controls = 0;  // control steps whose scan was older than the reaction time
 };
 
 class NavigationNode {
@@ -70,6 +75,7 @@ class NavigationNode {
   float battery_voltage_ = std::nanf("");
   uint32_t last_command_id_ = 0;
   bool in_contact_ = false;
+  double scan_stamp_s_ = std::nan("");  // of the newest scan
 };
 
 }  // namespace saviour::navigation

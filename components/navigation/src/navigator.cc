@@ -19,8 +19,9 @@ void Navigator::SetPose(const Pose2& pose, double time_s) {
 }
 
 void Navigator::SetScan(double angle_min, double angle_increment, const std::vector<float>& ranges,
-                        double range_max) {
+                        double range_max, double stamp_s) {
   scan_points_.clear();
+  scan_stamp_s_ = stamp_s;
   std::vector<Beam> beams;
   beams.reserve(ranges.size());
   for (size_t i = 0; i < ranges.size(); ++i) {
@@ -201,6 +202,10 @@ NavigationOutput Navigator::Update(double time_s) {
     return output;
   }
   const Vec2& here = pose_->position;
+  const double scan_age = std::max(0.0, time_s - scan_stamp_s_);
+  scan_fresh_ = scan_age <= options_.scan_timeout_s;
+  safety_ = options_.safety;
+  safety_.reaction_time_s += scan_fresh_ ? scan_age : 0.0;
   safety_points_ = scan_points_;
   if (grid_ && options_.safety_memory_m > 0) {
     grid_->AppendOccupiedNear(*pose_, options_.safety_memory_m, &safety_points_);
@@ -261,7 +266,7 @@ NavigationOutput Navigator::Update(double time_s) {
     case Mode::kTeleop: {
       if (time_s - teleop_time_ <= options_.teleop_timeout_s) {
         output.linear_mps =
-            LimitSpeed(teleop_linear_, teleop_angular_, safety_points_, options_.safety);
+            scan_fresh_ ? LimitSpeed(teleop_linear_, teleop_angular_, safety_points_, safety_) : 0;
         output.safety_limited = output.linear_mps != teleop_linear_;
         output.angular_rps = teleop_angular_;
       }
@@ -441,7 +446,7 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
     linear = options_.max_speed_mps * alignment * alignment *
              std::min(1.0, total.norm() / options_.force_for_full_speed);
   }
-  output.linear_mps = LimitSpeed(linear, angular, safety_points_, options_.safety);
+  output.linear_mps = LimitSpeed(linear, angular, safety_points_, safety_);
   output.safety_limited = output.linear_mps < linear - 1e-9;
   if (output.safety_limited && options_.blocked_steering &&
       output.linear_mps < options_.blocked_fraction * linear) {
@@ -460,18 +465,22 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
           const Vec2& p = safety_points_[i];
           rotated[i] = Vec2(c * p.x() + s * p.y(), -s * p.x() + c * p.y());
         }
-        if (LimitSpeed(speed, 0, rotated, options_.safety) >= 0.5 * speed) {
+        if (LimitSpeed(speed, 0, rotated, safety_) >= 0.5 * speed) {
           angular = std::clamp(options_.turn_gain * heading, -options_.max_turn_rps,
                                options_.max_turn_rps);
           const double alignment = std::max(0.0, std::cos(heading));
           output.linear_mps =
-              LimitSpeed(speed * alignment * alignment, angular, safety_points_, options_.safety);
+              LimitSpeed(speed * alignment * alignment, angular, safety_points_, safety_);
           found = true;
           break;
         }
       }
       if (found) break;
     }
+  }
+  if (!scan_fresh_) {  // blind: turning on the spot is all that cannot hit anything
+    output.safety_limited = output.safety_limited || output.linear_mps != 0;
+    output.linear_mps = 0;
   }
   if (std::abs(angular) > 0.1) last_turn_sign_ = angular > 0 ? 1 : -1;
   output.angular_rps = angular;

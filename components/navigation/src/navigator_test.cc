@@ -10,9 +10,10 @@
 namespace saviour::navigation {
 namespace {
 
-// A scan with every beam at `range` (no return when range >= 20).
-void Scan(Navigator* navigator, float range, int beams = 181) {
-  navigator->SetScan(-M_PI / 2, M_PI / (beams - 1), std::vector<float>(beams, range), 20.0);
+// A scan taken at `stamp_s` with every beam at `range` (no return when range >= 20).
+void Scan(Navigator* navigator, float range, double stamp_s = 0, int beams = 181) {
+  navigator->SetScan(-M_PI / 2, M_PI / (beams - 1), std::vector<float>(beams, range), 20.0,
+                     stamp_s);
 }
 
 Order OrderOf(Order::Kind kind) {
@@ -95,6 +96,32 @@ TEST(NavigatorTest, TeleopObeysTheDeadManTimeoutAndTheSafetyLayer) {
   out = navigator.Update(1.1);
   EXPECT_EQ(out.linear_mps, 0);
   EXPECT_TRUE(out.safety_limited);
+}
+
+// While a scan is on its way the robot drives on older commands: the safety layer must stop
+// sooner the older the scan, and with no scan for scan_timeout_s it lets the robot only turn.
+TEST(NavigatorTest, AnOlderScanStopsSoonerAndAStaleOneOnlyLetsTheRobotTurn) {
+  Navigator navigator(Options(Mode::kIdle));
+  navigator.SetPose(Pose2{}, 0);
+  navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
+  Scan(&navigator, 0.6, 0.0);  // walls ahead, 0.22 m beyond the disc and its margin
+  navigator.SetTeleop(0.4, 0.3, 0.0);
+  EXPECT_DOUBLE_EQ(navigator.Update(0.0).linear_mps, 0.4);  // it can stop in time
+  // 0.3 s old: reaction 0.15 + 0.3 s, so about 0.34 m/s is the most it can stop from.
+  navigator.SetTeleop(0.4, 0.3, 0.3);
+  const NavigationOutput older = navigator.Update(0.3);
+  EXPECT_LT(older.linear_mps, 0.38);
+  EXPECT_GT(older.linear_mps, 0.25);
+  EXPECT_TRUE(older.safety_limited);
+  // 0.6 s old: blind, it may turn on the spot and nothing else.
+  navigator.SetTeleop(0.4, 0.3, 0.6);
+  const NavigationOutput stale = navigator.Update(0.6);
+  EXPECT_EQ(stale.linear_mps, 0);
+  EXPECT_DOUBLE_EQ(stale.angular_rps, 0.3);
+  EXPECT_TRUE(stale.safety_limited);
+  // A new scan, and it drives again.
+  Scan(&navigator, 0.6, 0.6);
+  EXPECT_DOUBLE_EQ(navigator.Update(0.6).linear_mps, 0.4);
 }
 
 TEST(NavigatorTest, StopAndResumeReturnToThePreviousMode) {
@@ -291,7 +318,7 @@ TEST(NavigatorTest, ExploringThroughADoorItFitsThePlannedPathOutweighsTheJambs) 
     NavigationOutput out;
     for (int step = 0; step < 5; ++step) {
       navigator.SetPose(pose, 0.1 * step);
-      navigator.SetScan(-M_PI / 2, M_PI / 180, CastScan(pose, walls), 20.0);
+      navigator.SetScan(-M_PI / 2, M_PI / 180, CastScan(pose, walls), 20.0, 0.1 * step);
       out = navigator.Update(0.1 * step);
     }
     return out;
@@ -320,13 +347,13 @@ TEST(NavigatorTest, AStalledGoalIsPlannedAroundThePocket) {
   double t = 0;
   for (; t < 0.5; t += 0.1) {
     navigator.SetPose(pose, t);
-    navigator.SetScan(-M_PI / 2, M_PI / 180, CastScan(pose, pocket), 20.0);
+    navigator.SetScan(-M_PI / 2, M_PI / 180, CastScan(pose, pocket), 20.0, t);
     out = navigator.Update(t);
   }
   EXPECT_GT(out.forces.goal.x(), 0);                  // straight at the goal, into the closed side
   for (; t < options.stuck_window_s + 2; t += 0.1) {  // it never moves
     navigator.SetPose(pose, t);
-    navigator.SetScan(-M_PI / 2, M_PI / 180, CastScan(pose, pocket), 20.0);
+    navigator.SetScan(-M_PI / 2, M_PI / 180, CastScan(pose, pocket), 20.0, t);
     out = navigator.Update(t);
   }
   EXPECT_EQ(out.mode, Mode::kGoal);

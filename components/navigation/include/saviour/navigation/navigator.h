@@ -123,6 +123,10 @@ struct NavigatorOptions {
   // wall_thickness_m) gives the laser few returns or none.
   // 0: the live scan only.
   double safety_memory_m = 1.2;
+  // The safety layer's reaction time grows by the newest scan's age (Update's time minus the
+  // scan's stamp): the robot drove on older commands while the scan was on its way. A scan
+  // older than scan_timeout_s is none at all: the robot only turns on the spot until the next.
+  double scan_timeout_s = 0.5;
 };
 
 struct Victim {
@@ -144,10 +148,11 @@ class Navigator {
   explicit Navigator(NavigatorOptions options);
 
   void SetPose(const Pose2& pose, double time_s);
-  // Laser scan in the robot frame (x forward): angle_min, increment, ranges; `range_max` and
-  // beyond mean no return. NaN ranges are skipped.
+  // Laser scan in the robot frame (x forward) taken at `stamp_s` (the clock Update runs on):
+  // angle_min, increment, ranges; `range_max` and beyond mean no return. NaN ranges are
+  // skipped.
   void SetScan(double angle_min, double angle_increment, const std::vector<float>& ranges,
-               double range_max);
+               double range_max, double stamp_s);
   void AddWalls(const std::vector<Segment2>& segments);
   void SetWalls(std::vector<Segment2> segments);  // a full map replaces what was added
   void SetTeammate(const std::string& id, const Vec2& position, bool stopped_at_victim);
@@ -183,6 +188,9 @@ class Navigator {
   Mode mode_before_escape_ = Mode::kExplore;  // what a finished escape returns to
   std::optional<Pose2> pose_;
   std::vector<Vec2> scan_points_;    // robot frame, valid returns only
+  double scan_stamp_s_ = -1e18;      // no scan yet: as old as can be
+  SafetyOptions safety_;             // this update's: reaction time grown by the scan's age
+  bool scan_fresh_ = false;          // this update's scan is within scan_timeout_s
   std::vector<Vec2> safety_points_;  // what the safety layer sees: the scan and the grid nearby
   std::vector<std::pair<double, std::vector<Vec2>>> scan_memory_;  // (time, map-frame returns)
   double last_pose_time_ = 0;
