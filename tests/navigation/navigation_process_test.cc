@@ -43,6 +43,16 @@ std::vector<std::string> SlamCommand(int domain, const std::string& robot,
   return command;
 }
 
+// The simulator's "contact N: robotK at t=..." log lines (where, how fast, how stale).
+std::string ContactReports(const std::string& log) {
+  std::stringstream in(log);
+  std::string reports;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("contact ") != std::string::npos) reports += line + "\n";
+  }
+  return reports;
+}
+
 struct RobotTruth {
   double x = 0, y = 0;
   int collisions = 0;
@@ -228,10 +238,14 @@ TEST(NavigationProcessTest, TwoRobotsExploreWithoutCollidingWithWallsOrEachOther
     std::this_thread::sleep_for(5s);
   }
   ASSERT_TRUE(last);
+  sim.Signal(SIGINT);  // and collect its log, contact reports included
+  sim.Wait(20s);
   EXPECT_GE(last->sim_time_s, sim_duration_s) << "the simulation did not get that far in time";
   for (int k = 0; k < 2; ++k) {
     const RobotTruth& r = last->robots[k];
-    EXPECT_EQ(r.collisions, 0) << "robot" << k + 1 << " at (" << r.x << ", " << r.y << ")";
+    EXPECT_EQ(r.collisions, 0) << "robot" << k + 1 << " ended at (" << r.x << ", " << r.y
+                               << "); the simulator's contact reports:\n"
+                               << ContactReports(sim.err());
   }
   EXPECT_GT(driven[0] + driven[1], 10.0) << "the team hardly moved";
   EXPECT_GT(last->explored_m2, 250.0);

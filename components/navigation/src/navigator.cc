@@ -21,6 +21,7 @@ void Navigator::SetPose(const Pose2& pose, double time_s) {
 void Navigator::SetScan(double angle_min, double angle_increment, const std::vector<float>& ranges,
                         double range_max, double stamp_s) {
   scan_points_.clear();
+  moving_points_.clear();
   scan_stamp_s_ = stamp_s;
   std::vector<Beam> beams;
   beams.reserve(ranges.size());
@@ -47,6 +48,12 @@ void Navigator::SetScan(double angle_min, double angle_increment, const std::vec
     if (!grid_->CellOf(pose_->position - room, &x, &y) ||
         !grid_->CellOf(pose_->position + room, &x, &y)) {
       grid_->GrowToCover(pose_->position - 2 * room, pose_->position + 2 * room);
+    }
+    // Before this scan enters the grid: which returns stand where the floor was seen clear.
+    const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
+    for (const Vec2& p : scan_points_) {
+      const Vec2 world = pose_->position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y());
+      if (grid_->SeenClearAt(world)) moving_points_.push_back(p);
     }
     grid_->AddScan(*pose_, angle_min, angle_increment, ranges, range_max);
   }
@@ -265,8 +272,7 @@ NavigationOutput Navigator::Update(double time_s) {
   switch (mode_) {
     case Mode::kTeleop: {
       if (time_s - teleop_time_ <= options_.teleop_timeout_s) {
-        output.linear_mps =
-            scan_fresh_ ? LimitSpeed(teleop_linear_, teleop_angular_, safety_points_, safety_) : 0;
+        output.linear_mps = scan_fresh_ ? SafeSpeed(teleop_linear_, teleop_angular_) : 0;
         output.safety_limited = output.linear_mps != teleop_linear_;
         output.angular_rps = teleop_angular_;
       }
@@ -394,6 +400,14 @@ std::optional<Vec2> Navigator::PlannedTowards(const Vec2& target, double time_s)
   return Vec2(towards.normalized());
 }
 
+double Navigator::SafeSpeed(double requested_mps, double angular_rps) const {
+  const double around = LimitSpeed(requested_mps, angular_rps, safety_points_, safety_);
+  if (moving_points_.empty()) return around;
+  const double moving =
+      LimitSpeed(requested_mps, angular_rps, moving_points_, ForMovingObstacles(safety_));
+  return std::abs(moving) < std::abs(around) ? moving : around;
+}
+
 NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) {
   FieldInputs inputs;
   inputs.pose = *pose_;
@@ -446,7 +460,7 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
     linear = options_.max_speed_mps * alignment * alignment *
              std::min(1.0, total.norm() / options_.force_for_full_speed);
   }
-  output.linear_mps = LimitSpeed(linear, angular, safety_points_, safety_);
+  output.linear_mps = SafeSpeed(linear, angular);
   output.safety_limited = output.linear_mps < linear - 1e-9;
   if (output.safety_limited && options_.blocked_steering &&
       output.linear_mps < options_.blocked_fraction * linear) {
@@ -469,8 +483,7 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
           angular = std::clamp(options_.turn_gain * heading, -options_.max_turn_rps,
                                options_.max_turn_rps);
           const double alignment = std::max(0.0, std::cos(heading));
-          output.linear_mps =
-              LimitSpeed(speed * alignment * alignment, angular, safety_points_, safety_);
+          output.linear_mps = SafeSpeed(speed * alignment * alignment, angular);
           found = true;
           break;
         }

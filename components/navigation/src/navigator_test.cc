@@ -124,6 +124,25 @@ TEST(NavigatorTest, AnOlderScanStopsSoonerAndAStaleOneOnlyLetsTheRobotTurn) {
   EXPECT_DOUBLE_EQ(navigator.Update(0.6).linear_mps, 0.4);
 }
 
+// Something 0.8 m away on floor the robot had seen clear has moved in, and may be a teammate
+// closing in: the robot keeps twice its braking distance from it. The same returns from the
+// start are a wall: its own braking distance is enough.
+TEST(NavigatorTest, WhatMovedInOnClearFloorIsGivenTwiceTheBrakingDistance) {
+  auto speed_after = [](float first_range) {
+    Navigator navigator(Options(Mode::kIdle));
+    navigator.SetPose(Pose2{}, 0);
+    navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
+    for (int i = 0; i < 5; ++i) Scan(&navigator, first_range, 0.0);
+    Scan(&navigator, 0.8f, 0.0);
+    navigator.SetTeleop(0.6, 0.0, 0.0);
+    return navigator.Update(0.0).linear_mps;
+  };
+  const double wall = speed_after(0.8f), moved_in = speed_after(4.0f);
+  EXPECT_DOUBLE_EQ(wall, 0.6);
+  EXPECT_LT(moved_in, 0.55);
+  EXPECT_GT(moved_in, 0.4);
+}
+
 TEST(NavigatorTest, StopAndResumeReturnToThePreviousMode) {
   Navigator navigator(Options(Mode::kExplore));
   navigator.SetPose(Pose2{}, 0);

@@ -65,6 +65,19 @@ void OccupancyGrid::Inflate(int index, int sign) {
   apply(near_offsets_, near_);
 }
 
+bool OccupancyGrid::SeenClearAt(const Vec2& point) const {
+  int x, y;
+  if (!CellOf(point, &x, &y) || !known_[Index(x, y)] || value_[Index(x, y)] > -kHitWeight) {
+    return false;
+  }
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      if (Inside(x + dx, y + dy) && Occupied(Index(x + dx, y + dy))) return false;
+    }
+  }
+  return true;
+}
+
 void OccupancyGrid::Observe(int index, int delta) {
   const bool was_occupied = Occupied(index);
   if (!known_[index]) known_sums_stale_ = true;

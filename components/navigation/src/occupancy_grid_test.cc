@@ -66,6 +66,20 @@ TEST(OccupancyGridTest, BeamsClearTheirPathAndMarkTheirReturn) {
   EXPECT_FALSE(grid.Blocked(CellAt(grid, 1.75, 0.05)));
 }
 
+TEST(OccupancyGridTest, SeenClearIsFloorBeamsCrossedNotAWallOrTheUnknown) {
+  OccupancyGrid grid(SmallGrid());
+  // One beam along y = 0.05 to a wall at 2 m: crossed once, the floor is not yet clear enough.
+  grid.AddScan(Pose2{}, 0.0, 0.01, {2.0f}, 20.0);
+  EXPECT_FALSE(grid.SeenClearAt(Vec2(1.0, 0.05)));
+  // Crossed three times more than a hit weighs: clear floor.
+  for (int i = 0; i < 2; ++i) grid.AddScan(Pose2{}, 0.0, 0.01, {2.0f}, 20.0);
+  EXPECT_TRUE(grid.SeenClearAt(Vec2(1.0, 0.05)));
+  EXPECT_FALSE(grid.SeenClearAt(Vec2(2.0, 0.05)));   // the wall
+  EXPECT_FALSE(grid.SeenClearAt(Vec2(1.95, 0.05)));  // next to the wall
+  EXPECT_FALSE(grid.SeenClearAt(Vec2(1.0, 1.0)));    // never seen
+  EXPECT_FALSE(grid.SeenClearAt(Vec2(1.0, std::nan(""))));
+}
+
 TEST(OccupancyGridTest, BadInputIsIgnored) {
   OccupancyGrid grid(SmallGrid());
   const float nan = std::numeric_limits<float>::quiet_NaN();

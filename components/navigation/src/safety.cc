@@ -53,4 +53,12 @@ double LimitSpeed(double requested_mps, double angular_rps,
   return sign * std::min(speed, v_max);
 }
 
+SafetyOptions ForMovingObstacles(const SafetyOptions& options) {
+  // v * 2t + v^2 / (2 * a / 2) = 2 * (v * t + v^2 / (2 a)).
+  SafetyOptions moving = options;
+  moving.reaction_time_s *= 2;
+  moving.deceleration_mps2 /= 2;
+  return moving;
+}
+
 }  // namespace saviour::navigation

@@ -27,6 +27,21 @@ TEST(LimitSpeedTest, StopsBeforeAnObstacleInTheCorridor) {
   EXPECT_DOUBLE_EQ(LimitSpeed(-0.3, 0.0, {Vec2(0.3, 0)}, options), -0.3);
 }
 
+TEST(LimitSpeedTest, FromAMovingObstacleTheRobotKeepsTwiceItsBrakingDistance) {
+  const SafetyOptions options;
+  const SafetyOptions moving = ForMovingObstacles(options);
+  const double clearance = options.robot_radius_m + options.margin_m;
+  auto braking = [&](double v) {
+    return v * options.reaction_time_s + v * v / (2 * options.deceleration_mps2);
+  };
+  const double still = LimitSpeed(0.6, 0.0, {Vec2(0.8, 0)}, options);
+  const double closing = LimitSpeed(0.6, 0.0, {Vec2(0.8, 0)}, moving);
+  EXPECT_LT(closing, still);
+  // Both robots braking from that speed stop before they meet; within 2 cm of the limit.
+  EXPECT_LE(2 * braking(closing), 0.8 - clearance + 1e-9);
+  EXPECT_GT(2 * braking(closing), 0.8 - clearance - 0.02);
+}
+
 TEST(LimitSpeedTest, ATurningArcIsCheckedNotJustTheCorridorAhead) {
   SafetyOptions options;
   // A post ahead-left, outside the straight corridor: fine straight on, but a hard left turn

@@ -179,6 +179,9 @@ class Navigator {
   // `target` (replanned every replan_period_s); nullopt: no path.
   std::optional<Vec2> PlannedTowards(const Vec2& target, double time_s);
   std::vector<Vec2> ObstaclePoints() const;  // live scan, map frame, one per sector
+  // LimitSpeed over the safety points, and with twice the braking distance from the returns
+  // that may be moving (ForMovingObstacles).
+  double SafeSpeed(double requested_mps, double angular_rps) const;
   // Probable or definite, and no teammate already stopped at it.
   bool Attracts(const Victim& victim) const;
 
@@ -187,7 +190,10 @@ class Navigator {
   Mode mode_before_stop_ = Mode::kIdle;       // what RESUME returns to
   Mode mode_before_escape_ = Mode::kExplore;  // what a finished escape returns to
   std::optional<Pose2> pose_;
-  std::vector<Vec2> scan_points_;    // robot frame, valid returns only
+  std::vector<Vec2> scan_points_;  // robot frame, valid returns only
+  // Those of them on floor the grid had seen clear (OccupancyGrid::SeenClearAt): something
+  // that moved in, perhaps a teammate closing in.
+  std::vector<Vec2> moving_points_;
   double scan_stamp_s_ = -1e18;      // no scan yet: as old as can be
   SafetyOptions safety_;             // this update's: reaction time grown by the scan's age
   bool scan_fresh_ = false;          // this update's scan is within scan_timeout_s

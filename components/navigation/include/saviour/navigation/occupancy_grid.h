@@ -55,6 +55,10 @@ class OccupancyGrid {
   // none). Where the scan sees the wall, its returns stand alone: a cell's nearest point lies up
   // to a cell nearer than the wall, and so closed doors the robot fits through.
   void AppendOccupiedNear(const Pose2& pose, double radius_m, std::vector<Vec2>* points) const;
+  // Whether `point` (map frame) lies on floor the grid has seen clear: its cell crossed by
+  // beams more often than hit (by at least one hit's weight) and no occupied cell beside it.
+  // A return there is something that moved in since: another robot, a person.
+  bool SeenClearAt(const Vec2& point) const;
   // Whether at least `fraction` of the cells within radius_m of cell `index` in x and y (a
   // square) are unknown; cells outside the grid count as unknown. Stops counting once they are.
   bool UnknownNear(int index, double radius_m, double fraction) const;

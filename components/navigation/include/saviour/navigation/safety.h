@@ -24,6 +24,11 @@ struct SafetyOptions {
 double LimitSpeed(double requested_mps, double angular_rps,
                   const std::vector<Vec2>& points_robot_frame, const SafetyOptions& options);
 
+// For returns of something that may be closing in as fast as the robot (a teammate running
+// this same layer, unheard): both brake, so the robot keeps twice its braking distance from
+// them. LimitSpeed with these options allows exactly that.
+SafetyOptions ForMovingObstacles(const SafetyOptions& options);
+
 }  // namespace saviour::navigation
 
 #endif  // SAVIOUR_NAVIGATION_SAFETY_H_
