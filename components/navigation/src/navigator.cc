@@ -203,19 +203,53 @@ std::vector<Vec2> Navigator::ObstaclePoints() const {
 }
 
 NavigationOutput Navigator::Update(double time_s) {
+  NavigationOutput output = Decide(time_s);
+  while (commands_.size() > 1 && commands_[1].time_s <= time_s - options_.scan_timeout_s) {
+    commands_.pop_front();
+  }
+  commands_.push_back({time_s, output.linear_mps, output.angular_rps});
+  return output;
+}
+
+Pose2 Navigator::MotionSinceScan(double time_s) const {
+  constexpr double kStep = 0.01;  // s
+  Pose2 moved;
+  const double from = std::max(scan_stamp_s_, time_s - options_.scan_timeout_s);
+  size_t next = 0;  // the first command given after t
+  for (double t = from; t < time_s - 1e-9; t += kStep) {
+    while (next < commands_.size() && commands_[next].time_s <= t + 1e-9) ++next;
+    if (next == 0) continue;  // nothing given yet
+    const Command& command = commands_[next - 1];
+    const double dt = std::min(kStep, time_s - t);
+    moved.position += command.linear_mps * dt * moved.Heading();
+    moved.yaw += command.angular_rps * dt;
+  }
+  return moved;
+}
+
+NavigationOutput Navigator::Decide(double time_s) {
   NavigationOutput output;
   if (!pose_) {
     output.mode = mode_;
     return output;
   }
   const Vec2& here = pose_->position;
-  const double scan_age = std::max(0.0, time_s - scan_stamp_s_);
-  scan_fresh_ = scan_age <= options_.scan_timeout_s;
-  safety_ = options_.safety;
-  safety_.reaction_time_s += scan_fresh_ ? scan_age : 0.0;
+  scan_fresh_ = time_s - scan_stamp_s_ <= options_.scan_timeout_s;
   safety_points_ = scan_points_;
   if (grid_ && options_.safety_memory_m > 0) {
     grid_->AppendOccupiedNear(*pose_, options_.safety_memory_m, &safety_points_);
+  }
+  // The scan (and the pose it came with) show the world from where the robot was when the
+  // scan was taken; since then it has driven on the commands given meanwhile. The safety
+  // layer judges from where that leaves it.
+  moving_safety_points_ = moving_points_;
+  const Pose2 moved = MotionSinceScan(time_s);
+  const double c = std::cos(moved.yaw), s = std::sin(moved.yaw);
+  for (std::vector<Vec2>* points : {&safety_points_, &moving_safety_points_}) {
+    for (Vec2& p : *points) {
+      const Vec2 d = p - moved.position;
+      p = Vec2(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+    }
   }
   // Rule 5: close enough to a victim, stop and stay.
   if (mode_ == Mode::kExplore) {
@@ -401,10 +435,10 @@ std::optional<Vec2> Navigator::PlannedTowards(const Vec2& target, double time_s)
 }
 
 double Navigator::SafeSpeed(double requested_mps, double angular_rps) const {
-  const double around = LimitSpeed(requested_mps, angular_rps, safety_points_, safety_);
-  if (moving_points_.empty()) return around;
-  const double moving =
-      LimitSpeed(requested_mps, angular_rps, moving_points_, ForMovingObstacles(safety_));
+  const double around = LimitSpeed(requested_mps, angular_rps, safety_points_, options_.safety);
+  if (moving_safety_points_.empty()) return around;
+  const double moving = LimitSpeed(requested_mps, angular_rps, moving_safety_points_,
+                                   ForMovingObstacles(options_.safety));
   return std::abs(moving) < std::abs(around) ? moving : around;
 }
 
@@ -479,7 +513,7 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
           const Vec2& p = safety_points_[i];
           rotated[i] = Vec2(c * p.x() + s * p.y(), -s * p.x() + c * p.y());
         }
-        if (LimitSpeed(speed, 0, rotated, safety_) >= 0.5 * speed) {
+        if (LimitSpeed(speed, 0, rotated, options_.safety) >= 0.5 * speed) {
           angular = std::clamp(options_.turn_gain * heading, -options_.max_turn_rps,
                                options_.max_turn_rps);
           const double alignment = std::max(0.0, std::cos(heading));

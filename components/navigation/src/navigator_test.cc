@@ -98,8 +98,8 @@ TEST(NavigatorTest, TeleopObeysTheDeadManTimeoutAndTheSafetyLayer) {
   EXPECT_TRUE(out.safety_limited);
 }
 
-// While a scan is on its way the robot drives on older commands: the safety layer must stop
-// sooner the older the scan, and with no scan for scan_timeout_s it lets the robot only turn.
+// While a scan is on its way the robot drives on: the safety layer judges from where the
+// commands given since have taken it, and with no scan for scan_timeout_s lets it only turn.
 TEST(NavigatorTest, AnOlderScanStopsSoonerAndAStaleOneOnlyLetsTheRobotTurn) {
   Navigator navigator(Options(Mode::kIdle));
   navigator.SetPose(Pose2{}, 0);
@@ -107,7 +107,8 @@ TEST(NavigatorTest, AnOlderScanStopsSoonerAndAStaleOneOnlyLetsTheRobotTurn) {
   Scan(&navigator, 0.6, 0.0);  // walls ahead, 0.22 m beyond the disc and its margin
   navigator.SetTeleop(0.4, 0.3, 0.0);
   EXPECT_DOUBLE_EQ(navigator.Update(0.0).linear_mps, 0.4);  // it can stop in time
-  // 0.3 s old: reaction 0.15 + 0.3 s, so about 0.34 m/s is the most it can stop from.
+  // 0.3 s old: it has driven 0.12 m on towards the walls, so about 0.32 m/s is the most it can
+  // stop from.
   navigator.SetTeleop(0.4, 0.3, 0.3);
   const NavigationOutput older = navigator.Update(0.3);
   EXPECT_LT(older.linear_mps, 0.38);
@@ -122,6 +123,27 @@ TEST(NavigatorTest, AnOlderScanStopsSoonerAndAStaleOneOnlyLetsTheRobotTurn) {
   // A new scan, and it drives again.
   Scan(&navigator, 0.6, 0.6);
   EXPECT_DOUBLE_EQ(navigator.Update(0.6).linear_mps, 0.4);
+}
+
+// A return 0.5 m away, 52 degrees to the left, is beside the corridor ahead. After 0.3 s
+// turning left at 1.5 rad/s on commands given since the scan, it is in the way.
+TEST(NavigatorTest, TheSafetyLayerJudgesFromWhereTheCommandsSinceTheScanTookTheRobot) {
+  auto speed_ahead_after = [](double turn_rps) {
+    Navigator navigator(Options(Mode::kIdle));
+    navigator.SetPose(Pose2{}, 0);
+    navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
+    std::vector<float> ranges(181, 25.0f);
+    ranges[90 + 52] = 0.5f;
+    navigator.SetScan(-M_PI / 2, M_PI / 180, ranges, 20.0, 0.0);
+    for (double t : {0.0, 0.1, 0.2}) {
+      navigator.SetTeleop(0.0, turn_rps, t);
+      navigator.Update(t);
+    }
+    navigator.SetTeleop(0.6, 0.0, 0.3);
+    return navigator.Update(0.3).linear_mps;
+  };
+  EXPECT_DOUBLE_EQ(speed_ahead_after(0.0), 0.6);
+  EXPECT_LT(speed_ahead_after(1.5), 0.45);
 }
 
 // Something 0.8 m away on floor the robot had seen clear has moved in, and may be a teammate

@@ -7,6 +7,7 @@
 #ifndef SAVIOUR_NAVIGATION_NAVIGATOR_H_
 #define SAVIOUR_NAVIGATION_NAVIGATOR_H_
 
+#include <deque>
 #include <map>
 #include <optional>
 #include <string>
@@ -123,9 +124,9 @@ struct NavigatorOptions {
   // wall_thickness_m) gives the laser few returns or none.
   // 0: the live scan only.
   double safety_memory_m = 1.2;
-  // The safety layer's reaction time grows by the newest scan's age (Update's time minus the
-  // scan's stamp): the robot drove on older commands while the scan was on its way. A scan
-  // older than scan_timeout_s is none at all: the robot only turns on the spot until the next.
+  // The safety layer judges from where the robot is at Update's time: from the newest scan's
+  // pose on, it drove on the commands Update gave since (the scan was on its way meanwhile).
+  // A scan older than scan_timeout_s is none at all: the robot only turns on the spot.
   double scan_timeout_s = 0.5;
 };
 
@@ -161,6 +162,7 @@ class Navigator {
   void HandleOrder(const Order& order);
   void SetTeleop(double linear_mps, double angular_rps, double time_s);
 
+  // The command for now; the next Update takes it as driven from then on.
   NavigationOutput Update(double time_s);
 
   Mode mode() const { return mode_; }
@@ -169,6 +171,13 @@ class Navigator {
   const std::vector<Vec2>& path() const { return path_; }
 
  private:
+  struct Command {
+    double time_s, linear_mps, angular_rps;
+  };
+  NavigationOutput Decide(double time_s);
+  // The robot's motion (in the frame it had then) from the newest scan's stamp to time_s,
+  // driving the commands given meanwhile.
+  Pose2 MotionSinceScan(double time_s) const;
   void SwitchTo(Mode mode);
   bool Autonomous() const;
   std::optional<Vec2> CurrentTarget();
@@ -194,9 +203,10 @@ class Navigator {
   // Those of them on floor the grid had seen clear (OccupancyGrid::SeenClearAt): something
   // that moved in, perhaps a teammate closing in.
   std::vector<Vec2> moving_points_;
-  double scan_stamp_s_ = -1e18;      // no scan yet: as old as can be
-  SafetyOptions safety_;             // this update's: reaction time grown by the scan's age
-  bool scan_fresh_ = false;          // this update's scan is within scan_timeout_s
+  double scan_stamp_s_ = -1e18;             // no scan yet: as old as can be
+  std::vector<Vec2> moving_safety_points_;  // moving_points_ as seen from the robot now
+  std::deque<Command> commands_;            // those given within scan_timeout_s
+  bool scan_fresh_ = false;                 // this update's scan is within scan_timeout_s
   std::vector<Vec2> safety_points_;  // what the safety layer sees: the scan and the grid nearby
   std::vector<std::pair<double, std::vector<Vec2>>> scan_memory_;  // (time, map-frame returns)
   double last_pose_time_ = 0;
