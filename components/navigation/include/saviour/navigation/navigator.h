@@ -69,8 +69,10 @@ struct ExplorationPlanOptions {
   double turn_cost_m_per_rad = 2.0;
   // And this much more for a cell inside the map: an uncleared cell at its edge clears it and
   // shows new ground on the way, one inside clears only itself. 0: every uncleared cell alike.
-  // 30, more than most paths: the edge first, then what the camera missed inside.
-  double interior_cost_m = 30.0;
+  // 30 (more than most paths: the edge first) with the gain cost below explores faster than
+  // the frontier baseline in the benchmark (docs/PERFORMANCE.md), but with it the two-robot
+  // rescue-room mission once found no victim in 90 s in CI: not yet the default.
+  double interior_cost_m = 3.0;
   // A cell is at the edge when at least this fraction of the grid cells within
   // frontier_radius_m (a square) is unknown: the unknown cells between diverging beams far
   // from the scanner, or behind a wall the target keeps its inflation distance from, are
@@ -79,10 +81,10 @@ struct ExplorationPlanOptions {
   double frontier_unknown_fraction = 0.25;
   // And up to gain_cost_m more for a cell with little unknown within gain_radius_m (a square):
   // gain_cost_m times the known fraction there, so a frontier onto a large unseen area comes
-  // before a pocket behind a box. 0: off. 20 m within 3 m measured best with the interior
-  // cost at 30 (docs/PERFORMANCE.md).
+  // before a pocket behind a box. 0: off (20 m within 3 m measured best, with the interior
+  // cost at 30).
   double gain_radius_m = 3.0;
-  double gain_cost_m = 20.0;
+  double gain_cost_m = 0.0;
 };
 
 struct NavigatorOptions {
