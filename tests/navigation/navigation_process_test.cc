@@ -193,7 +193,7 @@ TEST(NavigationProcessTest, EscapesAUTrapToTheGoalWithoutCollision) {
 // so avoiding each other rests on the scan and the safety layer. Zero contacts, counted by
 // the simulator, over the whole run, and the team really drove and explored (standing still
 // could not collide). How fast they explore is the benchmark's business (saviour
-// navigation-bench, docs/PERFORMANCE.md); here they typically sweep 918-964 of the office's
+// navigation-bench, docs/PERFORMANCE.md); here they typically sweep 828-866 of the office's
 // 982 m^2 in the 240 s, meeting in doors and corridors on the way, so the bar of 500 m^2 only
 // catches a team that stalls.
 TEST(NavigationProcessTest, TwoRobotsExploreWithoutCollidingWithWallsOrEachOther) {
