@@ -50,20 +50,15 @@ void Navigator::SetScan(double angle_min, double angle_increment, const std::vec
       grid_->GrowToCover(pose_->position - 2 * room, pose_->position + 2 * room);
     }
     // Before this scan enters the grid: which returns stand where the floor was seen clear.
-    const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
     for (const Vec2& p : scan_points_) {
-      const Vec2 world = pose_->position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y());
-      if (grid_->SeenClearAt(world)) moving_points_.push_back(p);
+      if (grid_->SeenClearAt(pose_->Apply(p))) moving_points_.push_back(p);
     }
     grid_->AddScan(*pose_, angle_min, angle_increment, ranges, range_max);
   }
   if (options_.scan_memory_s > 0 && pose_) {
-    const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
     std::vector<Vec2> world;
     world.reserve(scan_points_.size());
-    for (const Vec2& p : scan_points_) {
-      world.push_back(pose_->position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()));
-    }
+    for (const Vec2& p : scan_points_) world.push_back(pose_->Apply(p));
     scan_memory_.emplace_back(last_pose_time_, std::move(world));
     while (!scan_memory_.empty() &&
            (scan_memory_.front().first < last_pose_time_ - options_.scan_memory_s ||
@@ -193,11 +188,8 @@ std::vector<Vec2> Navigator::ObstaclePoints() const {
     }
   }
   std::vector<Vec2> points;
-  const double c = std::cos(pose_->yaw), s = std::sin(pose_->yaw);
   for (int i = 0; i < sectors; ++i) {
-    if (!std::isfinite(nearest[i])) continue;
-    const Vec2& p = chosen[i];
-    points.push_back(pose_->position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()));
+    if (std::isfinite(nearest[i])) points.push_back(pose_->Apply(chosen[i]));
   }
   return points;
 }
@@ -244,12 +236,8 @@ NavigationOutput Navigator::Decide(double time_s) {
   // layer judges from where that leaves it.
   moving_safety_points_ = moving_points_;
   const Pose2 moved = MotionSinceScan(time_s);
-  const double c = std::cos(moved.yaw), s = std::sin(moved.yaw);
   for (std::vector<Vec2>* points : {&safety_points_, &moving_safety_points_}) {
-    for (Vec2& p : *points) {
-      const Vec2 d = p - moved.position;
-      p = Vec2(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
-    }
+    for (Vec2& p : *points) p = moved.ApplyInverse(p);
   }
   // Rule 5: close enough to a victim, stop and stay.
   if (mode_ == Mode::kExplore) {

@@ -179,14 +179,13 @@ void OccupancyGrid::AppendOccupiedNear(const Pose2& pose, double radius_m,
   int rx, ry;
   if (!CellOf(pose.position, &rx, &ry)) return;
   const int reach = static_cast<int>(std::ceil(radius_m / opt_.cell_m));
-  const double c = std::cos(pose.yaw), s = std::sin(pose.yaw);
   const double half = opt_.cell_m / 2;
   // The cells the points already given (the live scan) fall in.
   std::vector<int> seen;
   seen.reserve(points->size());
   for (const Vec2& p : *points) {
     int x, y;
-    if (CellOf(pose.position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y()), &x, &y)) {
+    if (CellOf(pose.Apply(p), &x, &y)) {
       seen.push_back(Index(x, y));
     }
   }
@@ -210,8 +209,7 @@ void OccupancyGrid::AppendOccupiedNear(const Pose2& pose, double radius_m,
       const Vec2 centre = Centre(Index(x, y));
       const Vec2 closest(std::clamp(pose.position.x(), centre.x() - half, centre.x() + half),
                          std::clamp(pose.position.y(), centre.y() - half, centre.y() + half));
-      const Vec2 d = closest - pose.position;
-      points->emplace_back(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+      points->push_back(pose.ApplyInverse(closest));
     }
   }
 }

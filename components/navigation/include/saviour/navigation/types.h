@@ -15,6 +15,16 @@ struct Pose2 {
   Vec2 position = Vec2::Zero();
   double yaw = 0;
   Vec2 Heading() const { return Vec2(std::cos(yaw), std::sin(yaw)); }
+  // A point given in this pose's frame (x forward) in the frame the pose is in, and back.
+  Vec2 Apply(const Vec2& p) const {
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    return position + Vec2(c * p.x() - s * p.y(), s * p.x() + c * p.y());
+  }
+  Vec2 ApplyInverse(const Vec2& p) const {
+    const double c = std::cos(yaw), s = std::sin(yaw);
+    const Vec2 d = p - position;
+    return Vec2(c * d.x() + s * d.y(), -s * d.x() + c * d.y());
+  }
 };
 
 struct Segment2 {
