@@ -12,6 +12,7 @@ saviour_library(saviour_victim_detection
     src/body_parts.cc
     src/hog_detector.cc
     src/localisation.cc
+    src/pose_history.cc
     src/skin_model.cc
     src/victim_detector.cc
     src/victim_tracker.cc
@@ -24,6 +25,7 @@ saviour_test(victim_detection_unit_test
     src/hog_detector_test.cc
     src/body_parts_test.cc
     src/localisation_test.cc
+    src/pose_history_test.cc
     src/victim_tracker_test.cc
     src/victim_detector_test.cc
   DEPS saviour_victim_detection)

@@ -104,8 +104,14 @@ Status VictimNode::Init() {
       [this](const sensor_msgs::msg::Image& m, const dds::SampleInfo&) { OnImage(m); });
   if (!image.ok()) return image.status();
   subscriptions_.push_back(image.value());
+  // The state profile keeps only the latest pose; while the detector works on an image, the
+  // poses of the next images' times would be lost.
+  auto state = node_->qos_profiles().Get("state");
+  if (!state.ok()) return state.status();
+  dds::QosProfile pose_history = state.value();
+  pose_history.depth = 50;
   auto pose = node_->CreateSubscription<geometry_msgs::msg::PoseStamped>(
-      prefix + "/pose", "state",
+      prefix + "/pose", pose_history,
       [this](const geometry_msgs::msg::PoseStamped& m, const dds::SampleInfo&) { OnPose(m); });
   if (!pose.ok()) return pose.status();
   subscriptions_.push_back(pose.value());
@@ -136,13 +142,34 @@ void VictimNode::OnPose(const geometry_msgs::msg::PoseStamped& msg) {
     return;
   }
   const int64_t stamp = StampNs(msg.header().stamp());
-  if (!poses_.empty() && stamp < poses_.back().first) poses_.clear();  // time went backwards
-  poses_.push_back({stamp, pose.value()});
-  while (poses_.size() > 100) poses_.pop_front();
+  if (!poses_.Add(stamp, pose.value()) && waiting_) {  // time went backwards
+    ++images_without_pose_;
+    waiting_.reset();
+  }
+  if (waiting_ && waiting_->stamp_ns <= stamp) {
+    const StampedImage image = std::move(*waiting_);
+    waiting_.reset();
+    Process(image);
+  }
 }
 
 void VictimNode::OnScan(const sensor_msgs::msg::LaserScan& msg) {
-  scan_ = ScanFromMessage(msg, options_.laser_forward_m);
+  const int64_t stamp = StampNs(msg.header().stamp());
+  if (!scans_.empty() && stamp < scans_.back().first) scans_.clear();
+  scans_.push_back({stamp, ScanFromMessage(msg, options_.laser_forward_m)});
+  while (scans_.size() > 20) scans_.pop_front();
+}
+
+const ScanView* VictimNode::ScanNearest(int64_t stamp) const {
+  const ScanView* nearest = nullptr;
+  int64_t best_gap = INT64_MAX;
+  for (const auto& [t, scan] : scans_) {
+    if (std::llabs(t - stamp) < best_gap) {
+      best_gap = std::llabs(t - stamp);
+      nearest = &scan;
+    }
+  }
+  return nearest;
 }
 
 void VictimNode::OnForeignReport(const saviour_msgs::msg::VictimReport& report) {
@@ -161,35 +188,39 @@ void VictimNode::OnImage(const sensor_msgs::msg::Image& msg) {
     node_->logger().Warn("camera image rejected: {}", rgb.status().message());
     return;
   }
-  const int64_t stamp = StampNs(msg.header().stamp());
-  // The pose nearest in time to the image.
-  const Pose2D* pose = nullptr;
-  int64_t best_gap = INT64_MAX;
-  for (const auto& [t, p] : poses_) {
-    const int64_t gap = std::llabs(t - stamp);
-    if (gap < best_gap) {
-      best_gap = gap;
-      pose = &p;
-    }
+  StampedImage image{StampNs(msg.header().stamp()), std::move(rgb).value()};
+  if (!poses_.newest_stamp() || *poses_.newest_stamp() < image.stamp_ns) {
+    // Its pose is still on its way (SLAM runs behind the camera). A newer image takes the
+    // place of one still waiting, which goes ahead with the poses there are.
+    if (waiting_) Process(*waiting_);
+    waiting_ = std::move(image);
+    return;
   }
-  if (!pose || best_gap * 1e-9 > options_.max_pose_gap_s) {
+  Process(image);
+}
+
+void VictimNode::Process(const StampedImage& stamped) {
+  const std::optional<Pose2D> pose =
+      poses_.At(stamped.stamp_ns, static_cast<int64_t>(options_.max_pose_gap_s * 1e9));
+  if (!pose) {
     ++images_without_pose_;
     node_->logger().Debug("no pose within {} s of the image; skipped", options_.max_pose_gap_s);
     return;
   }
-  auto detections = detector_->Detect(rgb.value());
+  const int64_t stamp = stamped.stamp_ns;
+  const cv::Mat& image = stamped.rgb;
+  auto detections = detector_->Detect(image);
   if (!detections.ok()) {
     ++rejected_images_;
     node_->logger().Warn("camera image rejected: {}", detections.status().message());
     return;
   }
-  const cv::Mat& image = rgb.value();
   const CameraModel camera =
       CameraModel::FromHorizontalFov(image.cols, image.rows, options_.horizontal_fov_rad,
                                      options_.camera_height_m, options_.camera_forward_m);
   std::vector<Observation> observations;
   for (const auto& h : detections.value().victims) {
-    auto fix = Localise(camera, h, *pose, scan_ ? &*scan_ : nullptr, options_.localisation);
+    auto fix = Localise(camera, h, *pose, ScanNearest(stamp), options_.localisation);
     if (!fix.ok()) continue;
     observations.push_back(
         {fix.value().map, h.confidence, h.evidence, fix.value().range_m, h.Summary()});

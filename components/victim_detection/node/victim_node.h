@@ -1,21 +1,30 @@
 // VictimNode: the detector on DDS for one robot. Subscribes /<robot>/camera/image,
 // /<robot>/scan and /<robot>/pose (map frame, from SLAM), runs VictimDetector on each image,
-// localises each hypothesis with the pose nearest in time to the image and the latest scan,
-// fuses detections (VictimTracker, also with /<peer>/victims and /station/victims) and
-// publishes /<robot>/victims VictimReports (events QoS). All callbacks run on the node's
-// executor thread; not thread-safe otherwise.
+// localises each hypothesis with the pose and scan of the image's time (below), fuses detections
+// (VictimTracker, also with /<peer>/victims and /station/victims) and publishes /<robot>/victims
+// VictimReports (events QoS). All callbacks run on the node's executor thread; not thread-safe
+// otherwise.
+//
+// An image is localised with the robot's pose and scan at the image's own time: the pose
+// interpolated between those either side of its stamp (an image newer than every pose waits
+// for the next one), the scan nearest in time. The detector can take longer than a pose
+// period, so the pose subscription keeps a history rather than only the latest sample.
 #ifndef SAVIOUR_VICTIM_DETECTION_NODE_VICTIM_NODE_H_
 #define SAVIOUR_VICTIM_DETECTION_NODE_VICTIM_NODE_H_
 
 #include <CLI/CLI.hpp>
 #include <deque>
 #include <memory>
+#include <opencv2/core.hpp>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "saviour/dds/generated_types.h"
 #include "saviour/dds/node.h"
 #include "saviour/victim_detection/localisation.h"
+#include "saviour/victim_detection/pose_history.h"
 #include "saviour/victim_detection/victim_detector.h"
 #include "saviour/victim_detection/victim_tracker.h"
 
@@ -40,7 +49,8 @@ struct VictimNodeOptions {
   double camera_height_m = 0.8;
   double camera_forward_m = 0.2;
   double laser_forward_m = 0.0;
-  double max_pose_gap_s = 0.25;  // an image without a pose this close in time is skipped
+  // An image whose nearest pose is farther than this in time is skipped.
+  double max_pose_gap_s = 0.25;
   int jpeg_quality = 80;
   dds::NodeOptions node;
 };
@@ -66,15 +76,23 @@ class VictimNode {
   void OnForeignReport(const saviour_msgs::msg::VictimReport& report);
 
  private:
+  struct StampedImage {
+    int64_t stamp_ns;
+    cv::Mat rgb;
+  };
   explicit VictimNode(const VictimNodeOptions& options);
   Status Init();
+  // Detects, localises and tracks the victims in `image`, or counts it as without a pose.
+  void Process(const StampedImage& image);
+  const ScanView* ScanNearest(int64_t stamp_ns) const;
 
   VictimNodeOptions options_;
   std::unique_ptr<dds::Node> node_;
   std::unique_ptr<VictimDetector> detector_;
   VictimTracker tracker_;
-  std::deque<std::pair<int64_t, Pose2D>> poses_;  // (stamp, pose), oldest first
-  std::optional<ScanView> scan_;
+  PoseHistory poses_;
+  std::deque<std::pair<int64_t, ScanView>> scans_;  // (stamp, scan), oldest first
+  std::optional<StampedImage> waiting_;             // newer than every pose so far
   std::shared_ptr<dds::Publisher<saviour_msgs::msg::VictimReport>> reports_publisher_;
   std::vector<std::shared_ptr<void>> subscriptions_;
   int images_ = 0, rejected_images_ = 0, images_without_pose_ = 0, reports_ = 0;

@@ -100,6 +100,34 @@ TEST_F(VictimNodeTest, FramesOfOneVictimGiveOneFusedVictimInTheMapFrame) {
   EXPECT_FALSE(last.snapshot().data().empty());
 }
 
+// SLAM's pose of an image's time arrives after the image, and the robot is turning: the image
+// waits for it and is localised with the pose interpolated to its stamp, not with the nearest.
+TEST_F(VictimNodeTest, AnImageWaitsForItsPoseAndTakesThePoseOfItsTime) {
+  SceneSpec spec;
+  spec.posture = simulator::Posture::kSitting;
+  spec.distance_m = 2.5;
+  spec.bearing_rad = 0.1;
+  spec.seed = 5;
+  const Scene scene = renderer_->Render(spec);
+  // At the image's time the robot stands at (10, 20) facing +y, as in the test above; 150 ms
+  // before it was 0.3 m back and turned 0.45 rad right, 50 ms after 0.1 m on and 0.15 rad left.
+  for (int frame = 0; frame < 8; ++frame) {
+    const int64_t t = 1'000'000'000 + frame * 200'000'000LL;
+    Pose(10, 19.7, M_PI / 2 - 0.45, t - 150'000'000);
+    node_->OnImage(ImageOf(scene.rgb, t));
+    EXPECT_EQ(node_->tracker().victims().size(), frame == 0 ? 0u : 1u) << "waits, frame " << frame;
+    Pose(10, 20.1, M_PI / 2 + 0.15, t + 50'000'000);
+  }
+  listener_->executor().SpinUntil([&] { return reports_.size() >= 2; }, 5s);
+  ASSERT_FALSE(reports_.empty());
+  EXPECT_EQ(node_->images_without_pose(), 0);
+  const auto truth = scene.world.victims[0].position;
+  const double map_x = 10 - truth.y(), map_y = 20 + truth.x();
+  // The nearest pose (the later one) would put it 0.4 m off to the left.
+  EXPECT_NEAR(reports_.back().position().x(), map_x, 0.15);
+  EXPECT_NEAR(reports_.back().position().y(), map_y, 0.25);
+}
+
 TEST_F(VictimNodeTest, CorruptImagesAndImagesWithoutAPoseAreSkipped) {
   sensor_msgs::msg::Image bad;
   bad.encoding("rgb8");
@@ -115,9 +143,13 @@ TEST_F(VictimNodeTest, CorruptImagesAndImagesWithoutAPoseAreSkipped) {
   SceneSpec spec;
   spec.distance_m = 2;
   const Scene scene = renderer_->Render(spec);
+  // An image newer than every pose waits for the next pose, or for the next image.
   node_->OnImage(ImageOf(scene.rgb, 5'000'000'000));  // no pose at all
   Pose(0, 0, 0, 1'000'000'000);
-  node_->OnImage(ImageOf(scene.rgb, 5'000'000'000));  // pose 4 s older than the image
+  EXPECT_EQ(node_->images_without_pose(), 0);
+  node_->OnImage(ImageOf(scene.rgb, 5'000'000'000));  // the first: pose 4 s older
+  EXPECT_EQ(node_->images_without_pose(), 1);
+  Pose(0, 0, 0, 9'000'000'000);  // the second: poses 4 s either side
   EXPECT_EQ(node_->images(), 4);
   EXPECT_EQ(node_->images_without_pose(), 2);
   EXPECT_TRUE(node_->tracker().victims().empty());
