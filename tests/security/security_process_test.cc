@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -333,12 +334,22 @@ TEST_F(SecurityProcessTest, MixedVendorLinksWorkOnlyWhenCycloneBeginsTheHandshak
       Peer(Pub("/robot1/status", 3, 10), "fastdds", 44, Team(), "/robot1/navigation"), &err);
   EXPECT_EQ(works["received"], 3) << err;
   // Known failure (pinned): Fast DDS (as /robot2/navigation) begins it and Cyclone refuses.
-  auto fails = Exchange(
-      Peer(Sub("/robot1/status", 3, 15), "fastdds", 44, Team(), "/robot2/navigation"),
-      Peer(Pub("/robot1/status", 3, 15), "cyclonedds", 44, Team(), "/robot1/navigation"), &err);
-  EXPECT_EQ(fails["received"], 0) << "Cyclone accepted Fast DDS's handshake: the vendors were "
-                                     "fixed, so update docs/SECURITY.md and this test";
-  EXPECT_NE(err.find("Failed to convert octet sequence to ASN1 integer"), std::string::npos) << err;
+  // On a loaded machine the handshake may begin many seconds late (a CI run once saw none in
+  // 15 s): wait for Cyclone's refusal rather than for a fixed time.
+  Subprocess sub(Peer(Sub("/robot1/status", 3, 90), "fastdds", 44, Team(), "/robot2/navigation"));
+  ASSERT_TRUE(sub.WaitForOutput("subscribed", 30s)) << sub.err();
+  Subprocess pub(
+      Peer(Pub("/robot1/status", 3, 90), "cyclonedds", 44, Team(), "/robot1/navigation"));
+  const bool refused =
+      pub.WaitForErrorOutput("Failed to convert octet sequence to ASN1 integer", 80s);
+  sub.Signal(SIGINT);
+  pub.Signal(SIGINT);
+  sub.Wait(30s);
+  pub.Wait(30s);
+  EXPECT_TRUE(refused) << "subscriber: " << sub.err() << "\npublisher: " << pub.err();
+  EXPECT_EQ(LastJsonLine(sub.out())["received"], 0)
+      << "Cyclone accepted Fast DDS's handshake: the vendors were fixed, so update "
+         "docs/SECURITY.md and this test";
 }
 
 // The whole mission with one switch: `secure:=true` makes the keystore, issues every

@@ -97,11 +97,14 @@ int Subprocess::Wait(std::chrono::milliseconds timeout) {
   return 128 + WTERMSIG(status_);
 }
 
-bool Subprocess::WaitForOutput(const std::string& text, std::chrono::milliseconds timeout) {
+bool Subprocess::WaitFor(const std::string& stream, const std::string& text,
+                         std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
-  while (out_.find(text) == std::string::npos) {
+  while (stream.find(text) == std::string::npos) {
     if (Clock::now() >= deadline) return false;
-    if (!Pump(std::chrono::milliseconds(10)) && out_.find(text) == std::string::npos) return false;
+    if (!Pump(std::chrono::milliseconds(10)) && stream.find(text) == std::string::npos) {
+      return false;
+    }
   }
   return true;
 }

@@ -23,8 +23,13 @@ class Subprocess {
   // Waits for exit; returns the exit code, 128+signal if killed, or -1 on timeout (the
   // process is then killed).
   int Wait(std::chrono::milliseconds timeout);
-  // Waits until stdout contains `text`; false on timeout or exit.
-  bool WaitForOutput(const std::string& text, std::chrono::milliseconds timeout);
+  // Waits until stdout (stderr) contains `text`; false on timeout or exit.
+  bool WaitForOutput(const std::string& text, std::chrono::milliseconds timeout) {
+    return WaitFor(out_, text, timeout);
+  }
+  bool WaitForErrorOutput(const std::string& text, std::chrono::milliseconds timeout) {
+    return WaitFor(err_, text, timeout);
+  }
   // Sends a signal.
   void Signal(int signal);
 
@@ -35,6 +40,8 @@ class Subprocess {
  private:
   // Reads what is available, waiting at most `timeout`; false once both pipes closed.
   bool Pump(std::chrono::milliseconds timeout);
+  bool WaitFor(const std::string& stream, const std::string& text,
+               std::chrono::milliseconds timeout);
   pid_t pid_ = -1;
   int out_fd_ = -1, err_fd_ = -1;
   std::string out_, err_;
