@@ -37,7 +37,8 @@ Status ApplyParameters(const dds::Parameters& parameters, VictimNodeOptions* o) 
   std::map<std::string, int*> ints = {{"tracker.probable_hits", &o->tracker.probable_hits},
                                       {"tracker.definite_hits", &o->tracker.definite_hits},
                                       {"detector.hog_stride_px", &o->detector.hog_stride_px},
-                                      {"jpeg_quality", &o->jpeg_quality}};
+                                      {"jpeg_quality", &o->jpeg_quality},
+                                      {"max_waiting_images", &o->max_waiting_images}};
   std::map<std::string, bool*> bools = {{"detector.skin_gating", &o->detector.skin_gating},
                                         {"detector.stock_faces", &o->detector.stock_faces},
                                         {"detector.stock_bodies", &o->detector.stock_bodies}};
@@ -68,6 +69,7 @@ Status ApplyParameters(const dds::Parameters& parameters, VictimNodeOptions* o) 
       o->detector.hog_stride_px < 4 || o->detector.hog_stride_px % 4 != 0) {
     return Status::Error("need 1.01 <= detector.hog_scale <= 2, detector.hog_stride_px 4, 8, ...");
   }
+  if (o->max_waiting_images < 0) return Status::Error("max_waiting_images must be >= 0");
   if (o->tracker.probable_hits < 1 || o->tracker.definite_hits < o->tracker.probable_hits) {
     return Status::Error("need 1 <= tracker.probable_hits <= tracker.definite_hits");
   }
@@ -142,13 +144,13 @@ void VictimNode::OnPose(const geometry_msgs::msg::PoseStamped& msg) {
     return;
   }
   const int64_t stamp = StampNs(msg.header().stamp());
-  if (!poses_.Add(stamp, pose.value()) && waiting_) {  // time went backwards
-    ++images_without_pose_;
-    waiting_.reset();
+  if (!poses_.Add(stamp, pose.value())) {  // time went backwards
+    images_without_pose_ += static_cast<int>(waiting_.size());
+    waiting_.clear();
   }
-  if (waiting_ && waiting_->stamp_ns <= stamp) {
-    const StampedImage image = std::move(*waiting_);
-    waiting_.reset();
+  while (!waiting_.empty() && waiting_.front().stamp_ns <= stamp) {
+    const StampedImage image = std::move(waiting_.front());
+    waiting_.pop_front();
     Process(image);
   }
 }
@@ -190,10 +192,15 @@ void VictimNode::OnImage(const sensor_msgs::msg::Image& msg) {
   }
   StampedImage image{StampNs(msg.header().stamp()), std::move(rgb).value()};
   if (!poses_.newest_stamp() || *poses_.newest_stamp() < image.stamp_ns) {
-    // Its pose is still on its way (SLAM runs behind the camera). A newer image takes the
-    // place of one still waiting, which goes ahead with the poses there are.
-    if (waiting_) Process(*waiting_);
-    waiting_ = std::move(image);
+    // Its pose is still on its way: SLAM runs behind the camera, by more than an image
+    // period on a loaded machine. Beyond options_.max_waiting_images the oldest goes ahead
+    // with the poses there are.
+    waiting_.push_back(std::move(image));
+    if (static_cast<int>(waiting_.size()) > options_.max_waiting_images) {
+      const StampedImage oldest = std::move(waiting_.front());
+      waiting_.pop_front();
+      Process(oldest);
+    }
     return;
   }
   Process(image);

@@ -6,8 +6,8 @@
 // otherwise.
 //
 // An image is localised with the robot's pose and scan at the image's own time: the pose
-// interpolated between those either side of its stamp (an image newer than every pose waits
-// for the next one), the scan nearest in time. The detector can take longer than a pose
+// interpolated between those either side of its stamp (images newer than every pose wait
+// for theirs), the scan nearest in time. The detector can take longer than a pose
 // period, so the pose subscription keeps a history rather than only the latest sample.
 #ifndef SAVIOUR_VICTIM_DETECTION_NODE_VICTIM_NODE_H_
 #define SAVIOUR_VICTIM_DETECTION_NODE_VICTIM_NODE_H_
@@ -51,6 +51,8 @@ struct VictimNodeOptions {
   double laser_forward_m = 0.0;
   // An image whose nearest pose is farther than this in time is skipped.
   double max_pose_gap_s = 0.25;
+  // Images newer than every pose wait for theirs, at most this many (about 1 s of camera).
+  int max_waiting_images = 5;
   int jpeg_quality = 80;
   dds::NodeOptions node;
 };
@@ -92,7 +94,7 @@ class VictimNode {
   VictimTracker tracker_;
   PoseHistory poses_;
   std::deque<std::pair<int64_t, ScanView>> scans_;  // (stamp, scan), oldest first
-  std::optional<StampedImage> waiting_;             // newer than every pose so far
+  std::deque<StampedImage> waiting_;                // newer than every pose so far, oldest first
   std::shared_ptr<dds::Publisher<saviour_msgs::msg::VictimReport>> reports_publisher_;
   std::vector<std::shared_ptr<void>> subscriptions_;
   int images_ = 0, rejected_images_ = 0, images_without_pose_ = 0, reports_ = 0;

@@ -143,15 +143,17 @@ TEST_F(VictimNodeTest, CorruptImagesAndImagesWithoutAPoseAreSkipped) {
   SceneSpec spec;
   spec.distance_m = 2;
   const Scene scene = renderer_->Render(spec);
-  // An image newer than every pose waits for the next pose, or for the next image.
+  // Images newer than every pose wait for a pose at or after their time.
   node_->OnImage(ImageOf(scene.rgb, 5'000'000'000));  // no pose at all
   Pose(0, 0, 0, 1'000'000'000);
+  node_->OnImage(ImageOf(scene.rgb, 5'000'000'000));  // pose 4 s older
   EXPECT_EQ(node_->images_without_pose(), 0);
-  node_->OnImage(ImageOf(scene.rgb, 5'000'000'000));  // the first: pose 4 s older
-  EXPECT_EQ(node_->images_without_pose(), 1);
-  Pose(0, 0, 0, 9'000'000'000);  // the second: poses 4 s either side
+  Pose(0, 0, 0, 9'000'000'000);  // both: poses 4 s either side
   EXPECT_EQ(node_->images(), 4);
   EXPECT_EQ(node_->images_without_pose(), 2);
+  // Past max_waiting_images (5), the oldest goes ahead with the poses there are.
+  for (int i = 0; i < 6; ++i) node_->OnImage(ImageOf(scene.rgb, 20'000'000'000 + i));
+  EXPECT_EQ(node_->images_without_pose(), 3);
   EXPECT_TRUE(node_->tracker().victims().empty());
   EXPECT_EQ(node_->reports(), 0);
 }
