@@ -36,6 +36,7 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("safety.margin_m", &o.safety.margin_m);
   b.Bind("safety.deceleration_mps2", &o.safety.deceleration_mps2);
   b.Bind("safety.reaction_time_s", &o.safety.reaction_time_s);
+  b.Bind("safety.angular_acceleration_rps2", &o.safety.angular_acceleration_rps2);
   b.Bind("coverage.cell_m", &o.coverage.cell_m);
   b.Bind("coverage.camera_fov_rad", &o.coverage.camera_fov_rad);
   b.Bind("coverage.clear_range_m", &o.coverage.clear_range_m);

@@ -195,7 +195,13 @@ std::vector<Vec2> Navigator::ObstaclePoints() const {
 }
 
 NavigationOutput Navigator::Update(double time_s) {
+  base_ = PredictBase(time_s);
   NavigationOutput output = Decide(time_s);
+  const double turn = SafeTurn(output.linear_mps, output.angular_rps);
+  if (turn != output.angular_rps) {
+    output.angular_rps = turn;
+    output.safety_limited = true;
+  }
   while (commands_.size() > 1 && commands_[1].time_s <= time_s - options_.scan_timeout_s) {
     commands_.pop_front();
   }
@@ -203,20 +209,46 @@ NavigationOutput Navigator::Update(double time_s) {
   return output;
 }
 
-Pose2 Navigator::MotionSinceScan(double time_s) const {
+Navigator::BasePrediction Navigator::PredictBase(double time_s) const {
   constexpr double kStep = 0.01;  // s
-  Pose2 moved;
-  const double from = std::max(scan_stamp_s_, time_s - options_.scan_timeout_s);
+  BasePrediction base;
+  if (commands_.empty()) return base;
+  // From the oldest command kept, taken as reached (the base had been given it for a while).
+  const double from = std::max(commands_.front().time_s, time_s - 2 * options_.scan_timeout_s);
   size_t next = 0;  // the first command given after t
+  while (next < commands_.size() && commands_[next].time_s <= from + 1e-9) ++next;
+  if (next == 0) return base;
+  base.linear_mps = commands_[next - 1].linear_mps;
+  base.angular_rps = commands_[next - 1].angular_rps;
+  const SafetyOptions& limits = options_.safety;
   for (double t = from; t < time_s - 1e-9; t += kStep) {
     while (next < commands_.size() && commands_[next].time_s <= t + 1e-9) ++next;
-    if (next == 0) continue;  // nothing given yet
     const Command& command = commands_[next - 1];
     const double dt = std::min(kStep, time_s - t);
-    moved.position += command.linear_mps * dt * moved.Heading();
-    moved.yaw += command.angular_rps * dt;
+    base.linear_mps += std::clamp(command.linear_mps - base.linear_mps,
+                                  -limits.deceleration_mps2 * dt, limits.deceleration_mps2 * dt);
+    base.angular_rps +=
+        std::clamp(command.angular_rps - base.angular_rps, -limits.angular_acceleration_rps2 * dt,
+                   limits.angular_acceleration_rps2 * dt);
+    if (t + 1e-9 < scan_stamp_s_) continue;  // before the scan: the scan shows where this led
+    Pose2& moved = base.moved_since_scan;
+    moved.position += base.linear_mps * dt * moved.Heading();
+    moved.yaw += base.angular_rps * dt;
   }
-  return moved;
+  return base;
+}
+
+double Navigator::SafeTurn(double linear_mps, double angular_rps) const {
+  const double rolling = base_.linear_mps;
+  if (std::abs(rolling) <= std::abs(linear_mps) + 1e-3) return angular_rps;
+  for (const double turn : {angular_rps, 0.5 * angular_rps, 0.0}) {
+    if (BrakingTurnIsClear(rolling, base_.angular_rps, turn, safety_points_, options_.safety) &&
+        BrakingTurnIsClear(rolling, base_.angular_rps, turn, moving_safety_points_,
+                           ForMovingObstacles(options_.safety))) {
+      return turn;
+    }
+  }
+  return angular_rps;  // no turn keeps it clear: a gentler one would not help
 }
 
 NavigationOutput Navigator::Decide(double time_s) {
@@ -235,9 +267,8 @@ NavigationOutput Navigator::Decide(double time_s) {
   // scan was taken; since then it has driven on the commands given meanwhile. The safety
   // layer judges from where that leaves it.
   moving_safety_points_ = moving_points_;
-  const Pose2 moved = MotionSinceScan(time_s);
   for (std::vector<Vec2>* points : {&safety_points_, &moving_safety_points_}) {
-    for (Vec2& p : *points) p = moved.ApplyInverse(p);
+    for (Vec2& p : *points) p = base_.moved_since_scan.ApplyInverse(p);
   }
   // Rule 5: close enough to a victim, stop and stay.
   if (mode_ == Mode::kExplore) {

@@ -13,9 +13,10 @@ namespace saviour::navigation {
 
 struct SafetyOptions {
   double robot_radius_m = 0.3;
-  double margin_m = 0.08;          // kept free around the robot's disc
-  double deceleration_mps2 = 1.0;  // the base's braking
-  double reaction_time_s = 0.15;   // one scan period plus latency
+  double margin_m = 0.08;                  // kept free around the robot's disc
+  double deceleration_mps2 = 1.0;          // the base's braking (and acceleration)
+  double angular_acceleration_rps2 = 4.0;  // the base's
+  double reaction_time_s = 0.15;           // one scan period plus latency
 };
 
 // Largest speed in [0, requested] (same sign) that, driving the arc of (requested,
@@ -23,6 +24,13 @@ struct SafetyOptions {
 // x forward). A negative request (backing up) is limited the same way.
 double LimitSpeed(double requested_mps, double angular_rps,
                   const std::vector<Vec2>& points_robot_frame, const SafetyOptions& options);
+
+// Whether the disc stays clear of `points` (robot frame) while the base, driving at
+// `linear_mps` and turning at `angular_now_rps`, brakes to a stop and brings its turn rate to
+// `angular_rps` (at the acceleration limits). Slowing into a sharper turn (a turn on the spot
+// while still rolling) sweeps a spiral off the arc LimitSpeed allowed.
+bool BrakingTurnIsClear(double linear_mps, double angular_now_rps, double angular_rps,
+                        const std::vector<Vec2>& points_robot_frame, const SafetyOptions& options);
 
 // For returns of something that may be closing in as fast as the robot (a teammate running
 // this same layer, unheard): both brake, so the robot keeps twice its braking distance from
