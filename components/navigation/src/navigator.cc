@@ -195,13 +195,7 @@ std::vector<Vec2> Navigator::ObstaclePoints() const {
 }
 
 NavigationOutput Navigator::Update(double time_s) {
-  base_ = PredictBase(time_s);
   NavigationOutput output = Decide(time_s);
-  const double turn = SafeTurn(output.linear_mps, output.angular_rps);
-  if (turn != output.angular_rps) {
-    output.angular_rps = turn;
-    output.safety_limited = true;
-  }
   while (commands_.size() > 1 && commands_[1].time_s <= time_s - options_.scan_timeout_s) {
     commands_.pop_front();
   }
@@ -209,46 +203,30 @@ NavigationOutput Navigator::Update(double time_s) {
   return output;
 }
 
-Navigator::BasePrediction Navigator::PredictBase(double time_s) const {
+Pose2 Navigator::MotionSinceScan(double time_s) const {
   constexpr double kStep = 0.01;  // s
-  BasePrediction base;
-  if (commands_.empty()) return base;
-  // From the oldest command kept, taken as reached (the base had been given it for a while).
+  Pose2 moved;
+  if (commands_.empty()) return moved;
+  // The base is driven from the oldest command kept, taken as reached (it had been given it
+  // for a while), towards each next one at its acceleration limits.
   const double from = std::max(commands_.front().time_s, time_s - 2 * options_.scan_timeout_s);
   size_t next = 0;  // the first command given after t
   while (next < commands_.size() && commands_[next].time_s <= from + 1e-9) ++next;
-  if (next == 0) return base;
-  base.linear_mps = commands_[next - 1].linear_mps;
-  base.angular_rps = commands_[next - 1].angular_rps;
-  const SafetyOptions& limits = options_.safety;
+  if (next == 0) return moved;
+  double linear = commands_[next - 1].linear_mps, angular = commands_[next - 1].angular_rps;
+  const SafetyOptions& base = options_.safety;
   for (double t = from; t < time_s - 1e-9; t += kStep) {
     while (next < commands_.size() && commands_[next].time_s <= t + 1e-9) ++next;
     const Command& command = commands_[next - 1];
     const double dt = std::min(kStep, time_s - t);
-    base.linear_mps += std::clamp(command.linear_mps - base.linear_mps,
-                                  -limits.deceleration_mps2 * dt, limits.deceleration_mps2 * dt);
-    base.angular_rps +=
-        std::clamp(command.angular_rps - base.angular_rps, -limits.angular_acceleration_rps2 * dt,
-                   limits.angular_acceleration_rps2 * dt);
-    if (t + 1e-9 < scan_stamp_s_) continue;  // before the scan: the scan shows where this led
-    Pose2& moved = base.moved_since_scan;
-    moved.position += base.linear_mps * dt * moved.Heading();
-    moved.yaw += base.angular_rps * dt;
+    const double dv = base.deceleration_mps2 * dt, dw = base.angular_acceleration_rps2 * dt;
+    linear += std::clamp(command.linear_mps - linear, -dv, dv);
+    angular += std::clamp(command.angular_rps - angular, -dw, dw);
+    if (t + 1e-9 < scan_stamp_s_) continue;  // before the scan: the scan shows where that led
+    moved.position += linear * dt * moved.Heading();
+    moved.yaw += angular * dt;
   }
-  return base;
-}
-
-double Navigator::SafeTurn(double linear_mps, double angular_rps) const {
-  const double rolling = base_.linear_mps;
-  if (std::abs(rolling) <= std::abs(linear_mps) + 1e-3) return angular_rps;
-  for (const double turn : {angular_rps, 0.5 * angular_rps, 0.0}) {
-    if (BrakingTurnIsClear(rolling, base_.angular_rps, turn, safety_points_, options_.safety) &&
-        BrakingTurnIsClear(rolling, base_.angular_rps, turn, moving_safety_points_,
-                           ForMovingObstacles(options_.safety))) {
-      return turn;
-    }
-  }
-  return angular_rps;  // no turn keeps it clear: a gentler one would not help
+  return moved;
 }
 
 NavigationOutput Navigator::Decide(double time_s) {
@@ -267,8 +245,9 @@ NavigationOutput Navigator::Decide(double time_s) {
   // scan was taken; since then it has driven on the commands given meanwhile. The safety
   // layer judges from where that leaves it.
   moving_safety_points_ = moving_points_;
+  const Pose2 moved = MotionSinceScan(time_s);
   for (std::vector<Vec2>* points : {&safety_points_, &moving_safety_points_}) {
-    for (Vec2& p : *points) p = base_.moved_since_scan.ApplyInverse(p);
+    for (Vec2& p : *points) p = moved.ApplyInverse(p);
   }
   // Rule 5: close enough to a victim, stop and stay.
   if (mode_ == Mode::kExplore) {

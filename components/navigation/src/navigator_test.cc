@@ -146,36 +146,24 @@ TEST(NavigatorTest, TheSafetyLayerJudgesFromWhereTheCommandsSinceTheScanTookTheR
   EXPECT_LT(speed_ahead_after(1.5), 0.45);
 }
 
-// Rolling at 0.6 m/s past a door jamb ahead on the left (0.43 m away, 65 degrees), the
-// operator asks for a turn on the spot to the left: the base still rolls for 0.6 s, and
-// slowing into that turn would curl it into the jamb. The turn waits until it is clear.
-TEST(NavigatorTest, SlowingIntoATurnTowardsAJambWaitsUntilTheTurnIsClear) {
+// The base sheds speed at 1 m/s^2: told to stop after driving at 0.6 m/s, it rolls on
+// (0.135 m in 0.3 s), so the walls ahead are nearer than the last scan showed.
+TEST(NavigatorTest, TheBaseRollsOnAfterAStopAndTheSafetyLayerKnowsIt) {
   Navigator navigator(Options(Mode::kIdle));
   navigator.SetPose(Pose2{}, 0);
   navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
-  std::vector<float> ranges(181, 25.0f);
-  ranges[90 + 65] = 0.43f;
-  for (double t : {0.0, 0.1, 0.2}) {
-    navigator.SetScan(-M_PI / 2, M_PI / 180, ranges, 20.0, t);
+  Scan(&navigator, 0.75, 0.0);  // walls 0.75 m all round
+  for (double t : {-0.2, -0.1}) {
     navigator.SetTeleop(0.6, 0.0, t);
-    EXPECT_DOUBLE_EQ(navigator.Update(t).linear_mps, 0.6);  // past it, straight on, is clear
-  }
-  navigator.SetScan(-M_PI / 2, M_PI / 180, ranges, 20.0, 0.3);
-  navigator.SetTeleop(0.0, 1.5, 0.3);
-  const NavigationOutput slowing = navigator.Update(0.3);
-  EXPECT_EQ(slowing.linear_mps, 0);
-  EXPECT_LT(slowing.angular_rps, 1.5);
-  EXPECT_TRUE(slowing.safety_limited);
-  // Turning right, away from it, needs no wait.
-  navigator.SetTeleop(0.0, -1.5, 0.3);
-  EXPECT_DOUBLE_EQ(navigator.Update(0.3).angular_rps, -1.5);
-  // Once the base has stopped (1 m/s^2 from 0.6 m/s), the turn is free.
-  for (double t = 0.4; t < 1.0; t += 0.1) {
-    navigator.SetTeleop(0.0, 0.0, t);
     navigator.Update(t);
   }
-  navigator.SetTeleop(0.0, 1.5, 1.0);
-  EXPECT_DOUBLE_EQ(navigator.Update(1.0).angular_rps, 1.5);
+  navigator.SetTeleop(0.0, 0.0, 0.0);
+  navigator.Update(0.0);
+  navigator.SetTeleop(0.6, 0.0, 0.3);
+  const double allowed = navigator.Update(0.3).linear_mps;
+  SafetyOptions safety;
+  EXPECT_LT(allowed, LimitSpeed(0.6, 0, {Vec2(0.75, 0)}, safety) - 0.05);  // as if stopped
+  EXPECT_NEAR(allowed, LimitSpeed(0.6, 0, {Vec2(0.75 - 0.135, 0)}, safety), 0.02);
 }
 
 // Something 0.8 m away on floor the robot had seen clear has moved in, and may be a teammate

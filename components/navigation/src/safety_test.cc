@@ -62,20 +62,5 @@ TEST(LimitSpeedTest, PointsBesideTheCorridorOrBehindDoNotLimit) {
   EXPECT_DOUBLE_EQ(LimitSpeed(0.5, 0.0, {Vec2(NAN, 0)}, options), 0.5);
 }
 
-// Rolling at 0.6 m/s past a door jamb ahead on the left, the straight stop keeps clear of
-// it; slowing into a turn on the spot to the left curls the path into it, to the right away.
-TEST(BrakingTurnTest, SlowingIntoATurnSweepsASpiralThatIsChecked) {
-  SafetyOptions options;
-  const std::vector<Vec2> jamb = {Vec2(0.18, 0.39)};
-  EXPECT_TRUE(BrakingTurnIsClear(0.6, 0.0, 0.0, jamb, options));
-  EXPECT_FALSE(BrakingTurnIsClear(0.6, 0.0, 1.5, jamb, options));
-  EXPECT_TRUE(BrakingTurnIsClear(0.6, 0.0, -1.5, jamb, options));
-  // Standing, any turn is clear: a disc turning in place sweeps nothing.
-  EXPECT_TRUE(BrakingTurnIsClear(0.0, 0.0, 1.5, {Vec2(0.31, 0)}, options));
-  // Backing up into the turn: the same, mirrored.
-  EXPECT_FALSE(BrakingTurnIsClear(-0.6, 0.0, -1.5, {Vec2(-0.18, 0.39)}, options));
-  EXPECT_TRUE(BrakingTurnIsClear(-0.6, 0.0, 1.5, {Vec2(-0.18, 0.39)}, options));
-}
-
 }  // namespace
 }  // namespace saviour::navigation

@@ -174,19 +174,10 @@ class Navigator {
   struct Command {
     double time_s, linear_mps, angular_rps;
   };
-  // What the commands given lately made of the base, through its acceleration limits: its
-  // motion (in the frame it had then) from the newest scan's stamp to a time, and its
-  // velocity then.
-  struct BasePrediction {
-    Pose2 moved_since_scan;
-    double linear_mps = 0, angular_rps = 0;
-  };
   NavigationOutput Decide(double time_s);
-  BasePrediction PredictBase(double time_s) const;
-  // `angular_rps`, or a gentler turn if the base, still rolling faster than `linear_mps`,
-  // would sweep into something while it slows down into that turn and the gentler one would
-  // not (BrakingTurnIsClear).
-  double SafeTurn(double linear_mps, double angular_rps) const;
+  // The robot's motion (in the frame it had then) from the newest scan's stamp to time_s,
+  // driving the commands given meanwhile through the base's acceleration limits.
+  Pose2 MotionSinceScan(double time_s) const;
   void SwitchTo(Mode mode);
   bool Autonomous() const;
   std::optional<Vec2> CurrentTarget();
@@ -215,7 +206,6 @@ class Navigator {
   double scan_stamp_s_ = -1e18;             // no scan yet: as old as can be
   std::vector<Vec2> moving_safety_points_;  // moving_points_ as seen from the robot now
   std::deque<Command> commands_;            // those given within scan_timeout_s
-  BasePrediction base_;                     // at this update
   bool scan_fresh_ = false;                 // this update's scan is within scan_timeout_s
   std::vector<Vec2> safety_points_;  // what the safety layer sees: the scan and the grid nearby
   std::vector<std::pair<double, std::vector<Vec2>>> scan_memory_;  // (time, map-frame returns)

@@ -25,13 +25,6 @@ struct SafetyOptions {
 double LimitSpeed(double requested_mps, double angular_rps,
                   const std::vector<Vec2>& points_robot_frame, const SafetyOptions& options);
 
-// Whether the disc stays clear of `points` (robot frame) while the base, driving at
-// `linear_mps` and turning at `angular_now_rps`, brakes to a stop and brings its turn rate to
-// `angular_rps` (at the acceleration limits). Slowing into a sharper turn (a turn on the spot
-// while still rolling) sweeps a spiral off the arc LimitSpeed allowed.
-bool BrakingTurnIsClear(double linear_mps, double angular_now_rps, double angular_rps,
-                        const std::vector<Vec2>& points_robot_frame, const SafetyOptions& options);
-
 // For returns of something that may be closing in as fast as the robot (a teammate running
 // this same layer, unheard): both brake, so the robot keeps twice its braking distance from
 // them. LimitSpeed with these options allows exactly that.
