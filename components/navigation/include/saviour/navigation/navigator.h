@@ -70,8 +70,9 @@ struct ExplorationPlanOptions {
   // And this much more for a cell inside the map: an uncleared cell at its edge clears it and
   // shows new ground on the way, one inside clears only itself. 0: every uncleared cell alike.
   // 30 (more than most paths: the edge first) with the gain cost below explores faster than
-  // the frontier baseline in the benchmark (docs/PERFORMANCE.md), but with it the two-robot
-  // rescue-room mission once found no victim in 90 s in CI: not yet the default.
+  // the frontier baseline in the benchmark (docs/PERFORMANCE.md), but two robots that cannot
+  // hear each other meet in doors more often, and their safety layers do not always keep
+  // them apart: not yet the default.
   double interior_cost_m = 3.0;
   // A cell is at the edge when at least this fraction of the grid cells within
   // frontier_radius_m (a square) is unknown: the unknown cells between diverging beams far
