@@ -71,9 +71,11 @@ struct SegmentSlamOptions {
   double edge_sigma_turn = 0.01;  // degrees of sigma per degree turned
   double loop_sigma_m = 0.03;
   double loop_sigma_deg = 0.5;
-  // Plausibility of a closure: correction <= max + per_m * path since the candidate.
+  // Plausibility of a closure: correction <= max + per_m * path since the candidate. 2 % of
+  // the path keeps every closure of the six real logs (1 % loses one of aces') and refuses
+  // most of the office world's false ones between its rows of desks (docs/PERFORMANCE.md).
   double loop_max_shift_m = 0.3;
-  double loop_max_shift_per_m = 0.05;
+  double loop_max_shift_per_m = 0.02;
   double loop_max_turn_deg = 1.0;
   double loop_max_turn_deg_per_m = 0.1;
   double loop_max_turn_cap_deg = 8.0;
