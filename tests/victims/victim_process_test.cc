@@ -60,7 +60,12 @@ TEST(VictimProcessTest, ARobotPassingAVictimReportsItOnceWithinHalfAMetre) {
   echo.Signal(SIGINT);
   echo.Wait(10s);
   const auto reports = JsonLines(echo.out());
-  ASSERT_FALSE(reports.empty()) << "no report; detector said:\n" << detector.err();
+  if (reports.empty()) {  // its summary (images, without a pose) comes when it stops
+    detector.Signal(SIGINT);
+    detector.Wait(10s);
+  }
+  ASSERT_FALSE(reports.empty()) << "no report; detector said:\n"
+                                << detector.out() << detector.err();
   std::set<std::string> ids;
   for (const auto& r : reports) {
     ids.insert(r["victim_id"].get<std::string>());
