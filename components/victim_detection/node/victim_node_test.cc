@@ -66,6 +66,16 @@ class VictimNodeTest : public ::testing::Test {
     node_->OnPose(p);
   }
 
+  // A sitting victim 2.5 m ahead, slightly left.
+  Scene SittingVictimAhead() {
+    SceneSpec spec;
+    spec.posture = simulator::Posture::kSitting;
+    spec.distance_m = 2.5;
+    spec.bearing_rad = 0.1;
+    spec.seed = 5;
+    return renderer_->Render(spec);
+  }
+
   std::unique_ptr<VictimNode> node_;
   std::unique_ptr<dds::Node> listener_;
   std::shared_ptr<dds::Subscription<saviour_msgs::msg::VictimReport>> subscription_;
@@ -74,12 +84,7 @@ class VictimNodeTest : public ::testing::Test {
 };
 
 TEST_F(VictimNodeTest, FramesOfOneVictimGiveOneFusedVictimInTheMapFrame) {
-  SceneSpec spec;
-  spec.posture = simulator::Posture::kSitting;
-  spec.distance_m = 2.5;
-  spec.bearing_rad = 0.1;
-  spec.seed = 5;
-  const Scene scene = renderer_->Render(spec);
+  const Scene scene = SittingVictimAhead();
   // The robot stands at (10, 20) facing +y: the scene's robot frame rotated into the map.
   for (int frame = 0; frame < 8; ++frame) {
     const int64_t t = 1'000'000'000 + frame * 200'000'000LL;
@@ -103,12 +108,7 @@ TEST_F(VictimNodeTest, FramesOfOneVictimGiveOneFusedVictimInTheMapFrame) {
 // SLAM's pose of an image's time arrives after the image, and the robot is turning: the image
 // waits for it and is localised with the pose interpolated to its stamp, not with the nearest.
 TEST_F(VictimNodeTest, AnImageWaitsForItsPoseAndTakesThePoseOfItsTime) {
-  SceneSpec spec;
-  spec.posture = simulator::Posture::kSitting;
-  spec.distance_m = 2.5;
-  spec.bearing_rad = 0.1;
-  spec.seed = 5;
-  const Scene scene = renderer_->Render(spec);
+  const Scene scene = SittingVictimAhead();
   // At the image's time the robot stands at (10, 20) facing +y, as in the test above; 150 ms
   // before it was 0.3 m back and turned 0.45 rad right, 50 ms after 0.1 m on and 0.15 rad left.
   for (int frame = 0; frame < 8; ++frame) {
