@@ -63,6 +63,14 @@ bool ApplyParameter(const std::string& assignment, ExplorationOptions* options,
   }
   auto& n = options->navigator;
   auto& f = options->frontier;
+  if (name == "static_after_scans") {
+    if (value < 0 || value != std::floor(value) || value > 1e6) {
+      *error = "'static_after_scans': a whole number of scans >= 0";
+      return false;
+    }
+    n.static_after_scans = static_cast<int>(value);
+    return true;
+  }
   const std::vector<std::pair<std::string, double*>> fields = {
       {"field.walls.gain", &n.field.walls.gain},
       {"field.walls.influence_m", &n.field.walls.influence_m},
@@ -100,6 +108,7 @@ bool ApplyParameter(const std::string& assignment, ExplorationOptions* options,
       {"repeller_period_s", &n.repeller_period_s},
       {"stuck_window_s", &n.stuck_window_s},
       {"safety.margin_m", &n.safety.margin_m},
+      {"safety.moving_obstacle_speed_mps", &n.safety.moving_obstacle_speed_mps},
       {"frontier.max_speed_mps", &f.max_speed_mps},
       {"frontier.inflation_m", &f.grid.inflation_m},
       {"frontier.lookahead_m", &f.lookahead_m},
@@ -110,7 +119,7 @@ bool ApplyParameter(const std::string& assignment, ExplorationOptions* options,
       return true;
     }
   }
-  *error = "unknown parameter '" + name + "'; known:";
+  *error = "unknown parameter '" + name + "'; known: static_after_scans";
   for (const auto& [field_name, field] : fields) *error += " " + field_name;
   return false;
 }

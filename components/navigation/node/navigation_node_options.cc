@@ -37,6 +37,7 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("safety.deceleration_mps2", &o.safety.deceleration_mps2);
   b.Bind("safety.reaction_time_s", &o.safety.reaction_time_s);
   b.Bind("safety.angular_acceleration_rps2", &o.safety.angular_acceleration_rps2);
+  b.Bind("safety.moving_obstacle_speed_mps", &o.safety.moving_obstacle_speed_mps);
   b.Bind("coverage.cell_m", &o.coverage.cell_m);
   b.Bind("coverage.camera_fov_rad", &o.coverage.camera_fov_rad);
   b.Bind("coverage.clear_range_m", &o.coverage.clear_range_m);
@@ -79,13 +80,16 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("exploration.gain_radius_m", &o.exploration.gain_radius_m);
   b.Bind("exploration.gain_cost_m", &o.exploration.gain_cost_m);
   b.Bind("safety_memory_m", &o.safety_memory_m);
+  b.Bind("static_after_scans", &o.static_after_scans);
   b.Bind("exploration.turn_cost_m_per_rad", &o.exploration.turn_cost_m_per_rad);
   if (Status s = b.Apply(parameters, "navigation"); !s.ok()) return s;
   if (o.max_speed_mps <= 0 || o.repeller_period_s <= 0 || o.obstacle_sectors < 4 ||
-      o.field.walls.influence_m <= 0 || o.coverage.cell_m <= 0 || !(o.blocked_step_rad > 0)) {
+      o.field.walls.influence_m <= 0 || o.coverage.cell_m <= 0 || !(o.blocked_step_rad > 0) ||
+      o.static_after_scans < 0 || !(o.safety.moving_obstacle_speed_mps >= 0)) {
     return Status::Error(
         "navigation parameters: max_speed_mps, repeller_period_s, field.walls.influence_m and "
-        "coverage.cell_m, blocked_step_rad must be > 0, obstacle_sectors >= 4");
+        "coverage.cell_m, blocked_step_rad must be > 0, obstacle_sectors >= 4, "
+        "static_after_scans and safety.moving_obstacle_speed_mps >= 0");
   }
   return o;
 }

@@ -49,9 +49,11 @@ void Navigator::SetScan(double angle_min, double angle_increment, const std::vec
         !grid_->CellOf(pose_->position + room, &x, &y)) {
       grid_->GrowToCover(pose_->position - 2 * room, pose_->position + 2 * room);
     }
-    // Before this scan enters the grid: which returns stand where the floor was seen clear.
+    // Before this scan enters the grid: which returns stand where no wall was known.
     for (const Vec2& p : scan_points_) {
-      if (grid_->SeenClearAt(pose_->Apply(p))) moving_points_.push_back(p);
+      if (!grid_->OccupiedNear(pose_->Apply(p), options_.static_after_scans)) {
+        moving_points_.push_back(p);
+      }
     }
     grid_->AddScan(*pose_, angle_min, angle_increment, ranges, range_max);
   }
@@ -236,7 +238,8 @@ NavigationOutput Navigator::Decide(double time_s) {
     return output;
   }
   const Vec2& here = pose_->position;
-  scan_fresh_ = time_s - scan_stamp_s_ <= options_.scan_timeout_s;
+  scan_age_s_ = time_s - scan_stamp_s_;
+  scan_fresh_ = scan_age_s_ <= options_.scan_timeout_s;
   safety_points_ = scan_points_;
   if (grid_ && options_.safety_memory_m > 0) {
     grid_->AppendOccupiedNear(*pose_, options_.safety_memory_m, &safety_points_);
@@ -435,8 +438,8 @@ std::optional<Vec2> Navigator::PlannedTowards(const Vec2& target, double time_s)
 double Navigator::SafeSpeed(double requested_mps, double angular_rps) const {
   const double around = LimitSpeed(requested_mps, angular_rps, safety_points_, options_.safety);
   if (moving_safety_points_.empty()) return around;
-  const double moving = LimitSpeed(requested_mps, angular_rps, moving_safety_points_,
-                                   ForMovingObstacles(options_.safety));
+  const double moving = LimitSpeedAmongMoving(requested_mps, angular_rps, moving_safety_points_,
+                                              options_.safety, scan_age_s_);
   return std::abs(moving) < std::abs(around) ? moving : around;
 }
 

@@ -28,9 +28,11 @@ Order GoalOrder(const Vec2& goal) {
   return order;
 }
 
+// A wall seen in one scan is a wall here (static_after_scans 0), unless a test says otherwise.
 NavigatorOptions Options(Mode initial = Mode::kExplore) {
   NavigatorOptions options;
   options.initial_mode = initial;
+  options.static_after_scans = 0;
   return options;
 }
 
@@ -104,7 +106,8 @@ TEST(NavigatorTest, AnOlderScanStopsSoonerAndAStaleOneOnlyLetsTheRobotTurn) {
   Navigator navigator(Options(Mode::kIdle));
   navigator.SetPose(Pose2{}, 0);
   navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
-  Scan(&navigator, 0.6, 0.0);  // walls ahead, 0.22 m beyond the disc and its margin
+  // Walls ahead, 0.22 m beyond the disc and its margin; known: the second scan of them.
+  for (int i = 0; i < 2; ++i) Scan(&navigator, 0.6, 0.0);
   navigator.SetTeleop(0.4, 0.3, 0.0);
   EXPECT_DOUBLE_EQ(navigator.Update(0.0).linear_mps, 0.4);  // it can stop in time
   // 0.3 s old: it has driven 0.12 m on towards the walls, so about 0.32 m/s is the most it can
@@ -129,7 +132,11 @@ TEST(NavigatorTest, AnOlderScanStopsSoonerAndAStaleOneOnlyLetsTheRobotTurn) {
 // turning left at 1.5 rad/s on commands given since the scan, it is in the way.
 TEST(NavigatorTest, TheSafetyLayerJudgesFromWhereTheCommandsSinceTheScanTookTheRobot) {
   auto speed_ahead_after = [](double turn_rps) {
-    Navigator navigator(Options(Mode::kIdle));
+    NavigatorOptions options = Options(Mode::kIdle);
+    // One return: more beams cross its cell than end in it, so the grid never holds it
+    // occupied and it may be something that moves. Here it stands still.
+    options.safety.moving_obstacle_speed_mps = 0;
+    Navigator navigator(options);
     navigator.SetPose(Pose2{}, 0);
     navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
     std::vector<float> ranges(181, 25.0f);
@@ -152,7 +159,7 @@ TEST(NavigatorTest, TheBaseRollsOnAfterAStopAndTheSafetyLayerKnowsIt) {
   Navigator navigator(Options(Mode::kIdle));
   navigator.SetPose(Pose2{}, 0);
   navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
-  Scan(&navigator, 0.75, 0.0);  // walls 0.75 m all round
+  for (int i = 0; i < 2; ++i) Scan(&navigator, 0.75, 0.0);  // walls 0.75 m all round, known
   for (double t : {-0.2, -0.1}) {
     navigator.SetTeleop(0.6, 0.0, t);
     navigator.Update(t);
@@ -167,9 +174,10 @@ TEST(NavigatorTest, TheBaseRollsOnAfterAStopAndTheSafetyLayerKnowsIt) {
 }
 
 // Something 0.8 m away on floor the robot had seen clear has moved in, and may be a teammate
-// closing in: the robot keeps twice its braking distance from it. The same returns from the
-// start are a wall: its own braking distance is enough.
-TEST(NavigatorTest, WhatMovedInOnClearFloorIsGivenTwiceTheBrakingDistance) {
+// closing in: the robot keeps the room it may come closer while the robot brakes
+// (LimitSpeedAmongMoving). The same returns from the start are a wall: its own braking
+// distance is enough.
+TEST(NavigatorTest, WhatMovedInOnClearFloorMayComeCloser) {
   auto speed_after = [](float first_range) {
     Navigator navigator(Options(Mode::kIdle));
     navigator.SetPose(Pose2{}, 0);
@@ -181,8 +189,37 @@ TEST(NavigatorTest, WhatMovedInOnClearFloorIsGivenTwiceTheBrakingDistance) {
   };
   const double wall = speed_after(0.8f), moved_in = speed_after(4.0f);
   EXPECT_DOUBLE_EQ(wall, 0.6);
-  EXPECT_LT(moved_in, 0.55);
-  EXPECT_GT(moved_in, 0.4);
+  std::vector<Vec2> ring;  // what the scan shows: 0.8 m from -90 to 90 degrees
+  for (int i = 0; i < 181; ++i) {
+    const double angle = -M_PI / 2 + M_PI * i / 180;
+    ring.emplace_back(0.8 * std::cos(angle), 0.8 * std::sin(angle));
+  }
+  EXPECT_NEAR(moved_in, LimitSpeedAmongMoving(0.6, 0.0, ring, SafetyOptions{}, 0.0), 1e-3);
+  EXPECT_LT(moved_in, 0.5);
+  EXPECT_GT(moved_in, 0.1);
+}
+
+// What closes in marks the cells it leaves behind, so a return next to an occupied cell is
+// not yet a wall: only one that has stood there for static_after_scans scans. A teammate
+// creeping in at 3 cm a scan is braked for as moving the whole way; the wall it stops at,
+// after those scans, is a wall.
+TEST(NavigatorTest, WhatCreepsInIsMovingUntilItHasStoodForStaticAfterScans) {
+  NavigatorOptions options = Options(Mode::kIdle);
+  options.static_after_scans = 10;
+  Navigator navigator(options);
+  navigator.SetPose(Pose2{}, 0);
+  navigator.HandleOrder(OrderOf(Order::Kind::kTeleop));
+  auto speed_after_scan_at = [&](float range) {
+    Scan(&navigator, range, 0.0);
+    navigator.SetTeleop(0.6, 0.0, 0.0);
+    return navigator.Update(0.0).linear_mps;
+  };
+  for (int i = 0; i < 10; ++i) {
+    const float range = 1.05f - 0.03f * static_cast<float>(i);  // 1.05 m .. 0.78 m
+    EXPECT_LT(speed_after_scan_at(range), 0.6) << range;
+  }
+  for (int i = 0; i < 10; ++i) speed_after_scan_at(0.78f);
+  EXPECT_DOUBLE_EQ(speed_after_scan_at(0.78f), 0.6);
 }
 
 TEST(NavigatorTest, StopAndResumeReturnToThePreviousMode) {

@@ -37,6 +37,7 @@ OccupancyGrid::OccupancyGrid(OccupancyGridOptions options)
       known_(value_.size(), 0),
       blocked_(value_.size(), 0),
       near_(value_.size(), 0),
+      occupied_since_(value_.size(), 0),
       inflation_offsets_(DiscOffsets(opt_.inflation_m, opt_.cell_m)),
       near_offsets_(DiscOffsets(opt_.near_m, opt_.cell_m)) {}
 
@@ -65,17 +66,19 @@ void OccupancyGrid::Inflate(int index, int sign) {
   apply(near_offsets_, near_);
 }
 
-bool OccupancyGrid::SeenClearAt(const Vec2& point) const {
+bool OccupancyGrid::OccupiedNear(const Vec2& point, int scans) const {
   int x, y;
-  if (!CellOf(point, &x, &y) || !known_[Index(x, y)] || value_[Index(x, y)] > -kHitWeight) {
-    return false;
-  }
+  if (!CellOf(point, &x, &y)) return false;
   for (int dy = -1; dy <= 1; ++dy) {
     for (int dx = -1; dx <= 1; ++dx) {
-      if (Inside(x + dx, y + dy) && Occupied(Index(x + dx, y + dy))) return false;
+      if (!Inside(x + dx, y + dy)) continue;
+      const int index = Index(x + dx, y + dy);
+      if (Occupied(index) && static_cast<int64_t>(scans_) - occupied_since_[index] >= scans) {
+        return true;
+      }
     }
   }
-  return true;
+  return false;
 }
 
 void OccupancyGrid::Observe(int index, int delta) {
@@ -85,6 +88,7 @@ void OccupancyGrid::Observe(int index, int delta) {
   value_[index] = static_cast<int8_t>(std::clamp(value_[index] + delta, -kLimit, kLimit));
   const bool occupied = Occupied(index);
   if (occupied != was_occupied) Inflate(index, occupied ? 1 : -1);
+  if (occupied && !was_occupied) occupied_since_[index] = scans_;
 }
 
 bool OccupancyGrid::GrowToCover(const Vec2& lo, const Vec2& hi) {
@@ -108,9 +112,11 @@ bool OccupancyGrid::GrowToCover(const Vec2& lo, const Vec2& hi) {
       const int from = Index(x, y), to = next.Index(x + left, y + bottom);
       next.known_[to] = known_[from];
       next.value_[to] = value_[from];
+      next.occupied_since_[to] = occupied_since_[from];
       if (Occupied(from)) next.Inflate(to, 1);  // again: some of it fell outside before
     }
   }
+  next.scans_ = scans_;
   *this = std::move(next);
   return true;
 }
@@ -118,6 +124,7 @@ bool OccupancyGrid::GrowToCover(const Vec2& lo, const Vec2& hi) {
 void OccupancyGrid::AddScan(const Pose2& pose, double angle_min, double angle_increment,
                             const std::vector<float>& ranges, double range_max) {
   if (!pose.position.allFinite() || !std::isfinite(pose.yaw)) return;
+  ++scans_;
   for (size_t i = 0; i < ranges.size(); ++i) {
     const double range = ranges[i];
     if (!std::isfinite(range) || range <= 0) continue;

@@ -66,18 +66,32 @@ TEST(OccupancyGridTest, BeamsClearTheirPathAndMarkTheirReturn) {
   EXPECT_FALSE(grid.Blocked(CellAt(grid, 1.75, 0.05)));
 }
 
-TEST(OccupancyGridTest, SeenClearIsFloorBeamsCrossedNotAWallOrTheUnknown) {
+TEST(OccupancyGridTest, OccupiedNearIsAWallThatHasStoodThatManyScans) {
   OccupancyGrid grid(SmallGrid());
-  // One beam along y = 0.05 to a wall at 2 m: crossed once, the floor is not yet clear enough.
+  // One beam along y = 0.05 to a wall at 2 m.
   grid.AddScan(Pose2{}, 0.0, 0.01, {2.0f}, 20.0);
-  EXPECT_FALSE(grid.SeenClearAt(Vec2(1.0, 0.05)));
-  // Crossed three times more than a hit weighs: clear floor.
+  EXPECT_TRUE(grid.OccupiedNear(Vec2(2.0, 0.05), 0));
+  EXPECT_TRUE(grid.OccupiedNear(Vec2(1.95, 0.05), 0));  // next to it
+  EXPECT_FALSE(grid.OccupiedNear(Vec2(2.0, 0.05), 1));  // not yet for one scan before
+  for (int i = 0; i < 3; ++i) grid.AddScan(Pose2{}, 0.0, 0.01, {2.0f}, 20.0);
+  EXPECT_TRUE(grid.OccupiedNear(Vec2(2.0, 0.05), 3));
+  EXPECT_FALSE(grid.OccupiedNear(Vec2(2.0, 0.05), 4));
+  // The floor crossed, the unknown, and nonsense are no wall.
+  EXPECT_FALSE(grid.OccupiedNear(Vec2(1.0, 0.05), 0));
+  EXPECT_FALSE(grid.OccupiedNear(Vec2(1.0, 1.0), 0));
+  EXPECT_FALSE(grid.OccupiedNear(Vec2(1.0, std::nan("")), 0));
+  // Something that stood at 2 m moves 10 cm closer: its new cell is next to the old, which
+  // has stood long, so it is taken for the wall; once the old cell is seen through (the
+  // robot moved on), its time starts again.
+  EXPECT_TRUE(grid.OccupiedNear(Vec2(1.9, 0.05), 3));
+  for (int i = 0; i < 10; ++i) grid.AddScan(Pose2{}, 0.0, 0.01, {3.0f}, 20.0);
+  grid.AddScan(Pose2{}, 0.0, 0.01, {2.0f}, 20.0);
+  EXPECT_FALSE(grid.OccupiedNear(Vec2(2.0, 0.05), 1));
+  // It survives the grid growing.
   for (int i = 0; i < 2; ++i) grid.AddScan(Pose2{}, 0.0, 0.01, {2.0f}, 20.0);
-  EXPECT_TRUE(grid.SeenClearAt(Vec2(1.0, 0.05)));
-  EXPECT_FALSE(grid.SeenClearAt(Vec2(2.0, 0.05)));   // the wall
-  EXPECT_FALSE(grid.SeenClearAt(Vec2(1.95, 0.05)));  // next to the wall
-  EXPECT_FALSE(grid.SeenClearAt(Vec2(1.0, 1.0)));    // never seen
-  EXPECT_FALSE(grid.SeenClearAt(Vec2(1.0, std::nan(""))));
+  ASSERT_TRUE(grid.GrowToCover(Vec2(-15, -15), Vec2(5, 5)));
+  EXPECT_TRUE(grid.OccupiedNear(Vec2(2.0, 0.05), 2));
+  EXPECT_FALSE(grid.OccupiedNear(Vec2(2.0, 0.05), 3));
 }
 
 TEST(OccupancyGridTest, BadInputIsIgnored) {

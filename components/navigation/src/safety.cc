@@ -16,6 +16,30 @@ Vec2 AlongArc(double distance, double curvature, double sign) {
   return Vec2(sign * std::sin(angle) / curvature, (1 - std::cos(angle)) / curvature);
 }
 
+// Whether the disc centred at `centre`, needing `clearance`, touches a point: inside the
+// clearance and closer than now (a point the robot is already next to only blocks motion
+// towards it, so it can always back or turn away).
+bool Touches(const Vec2& centre, double clearance, const std::vector<Vec2>& points) {
+  for (const Vec2& point : points) {
+    if (!point.allFinite()) continue;
+    const double distance = (point - centre).norm();
+    if (distance < clearance && distance < point.norm() - 1e-9) return true;
+  }
+  return false;
+}
+
+// The time the robot, at `speed` for the reaction time and then braking, takes to cover
+// `distance` (no more than its braking distance).
+double TimeToCover(double distance, double speed, const SafetyOptions& options) {
+  if (speed <= 0) return 0;
+  const double reacting = speed * options.reaction_time_s;
+  if (distance <= reacting) return distance / speed;
+  const double a = options.deceleration_mps2;
+  const double braked = std::min(distance - reacting, speed * speed / (2 * a));
+  // braked = speed * tau - a tau^2 / 2, the earlier root.
+  return options.reaction_time_s + (speed - std::sqrt(speed * speed - 2 * a * braked)) / a;
+}
+
 }  // namespace
 
 double LimitSpeed(double requested_mps, double angular_rps,
@@ -30,19 +54,7 @@ double LimitSpeed(double requested_mps, double angular_rps,
   // How far along the arc the disc stays clear (up to what braking from `speed` needs).
   double free = needed + kStep;
   for (double s = kStep; s <= needed + kStep; s += kStep) {
-    const Vec2 centre = AlongArc(s, curvature, sign);
-    bool touches = false;
-    for (const Vec2& point : points_robot_frame) {
-      if (!point.allFinite()) continue;
-      const double distance = (point - centre).norm();
-      // Inside the clearance and closer than now: a point the robot is already next to only
-      // blocks motion towards it, so it can always back or turn away.
-      if (distance < clearance && distance < point.norm() - 1e-9) {
-        touches = true;
-        break;
-      }
-    }
-    if (touches) {
+    if (Touches(AlongArc(s, curvature, sign), clearance, points_robot_frame)) {
       free = std::max(0.0, s - kStep);
       break;
     }
@@ -53,12 +65,34 @@ double LimitSpeed(double requested_mps, double angular_rps,
   return sign * std::min(speed, v_max);
 }
 
-SafetyOptions ForMovingObstacles(const SafetyOptions& options) {
-  // v * 2t + v^2 / (2 * a / 2) = 2 * (v * t + v^2 / (2 a)).
-  SafetyOptions moving = options;
-  moving.reaction_time_s *= 2;
-  moving.deceleration_mps2 /= 2;
-  return moving;
+double LimitSpeedAmongMoving(double requested_mps, double angular_rps,
+                             const std::vector<Vec2>& points_robot_frame,
+                             const SafetyOptions& options, double scan_age_s) {
+  if (requested_mps == 0 || points_robot_frame.empty()) return requested_mps;
+  const double sign = requested_mps > 0 ? 1.0 : -1.0;
+  const double requested = std::abs(requested_mps);
+  // The arc stays that of the request, whatever speed is allowed on it.
+  const double curvature = std::isfinite(angular_rps) ? angular_rps / requested : 0.0;
+  const double clearance = options.robot_radius_m + options.margin_m +
+                           options.moving_obstacle_speed_mps * std::max(0.0, scan_age_s);
+  auto can_stop_from = [&](double speed) {
+    const double needed =
+        speed * options.reaction_time_s + speed * speed / (2 * options.deceleration_mps2);
+    for (double s = kStep; s <= needed + kStep; s += kStep) {
+      const double time = TimeToCover(std::min(s, needed), speed, options);
+      const double grown = clearance + options.moving_obstacle_speed_mps * time;
+      if (Touches(AlongArc(s, curvature, sign), grown, points_robot_frame)) return false;
+    }
+    return true;
+  };
+  if (can_stop_from(requested)) return requested_mps;
+  // Slower needs less room and less time: bisect for the fastest speed that can stop.
+  double low = 0, high = requested;
+  for (int i = 0; i < 12; ++i) {
+    const double mid = (low + high) / 2;
+    (can_stop_from(mid) ? low : high) = mid;
+  }
+  return sign * low;
 }
 
 }  // namespace saviour::navigation

@@ -27,19 +27,46 @@ TEST(LimitSpeedTest, StopsBeforeAnObstacleInTheCorridor) {
   EXPECT_DOUBLE_EQ(LimitSpeed(-0.3, 0.0, {Vec2(0.3, 0)}, options), -0.3);
 }
 
-TEST(LimitSpeedTest, FromAMovingObstacleTheRobotKeepsTwiceItsBrakingDistance) {
+TEST(LimitSpeedAmongMovingTest, AheadTheRobotStopsBeforeWhatMayComeTowardsItCould) {
   const SafetyOptions options;
-  const SafetyOptions moving = ForMovingObstacles(options);
   const double clearance = options.robot_radius_m + options.margin_m;
-  auto braking = [&](double v) {
-    return v * options.reaction_time_s + v * v / (2 * options.deceleration_mps2);
-  };
-  const double still = LimitSpeed(0.6, 0.0, {Vec2(0.8, 0)}, options);
-  const double closing = LimitSpeed(0.6, 0.0, {Vec2(0.8, 0)}, moving);
-  EXPECT_LT(closing, still);
-  // Both robots braking from that speed stop before they meet; within 2 cm of the limit.
-  EXPECT_LE(2 * braking(closing), 0.8 - clearance + 1e-9);
-  EXPECT_GT(2 * braking(closing), 0.8 - clearance - 0.02);
+  const double v = LimitSpeedAmongMoving(0.6, 0.0, {Vec2(0.9, 0)}, options, 0.0);
+  EXPECT_LT(v, LimitSpeed(0.6, 0.0, {Vec2(0.9, 0)}, options));
+  // Braking from v, plus what the other covers at full speed until the robot stands: the
+  // point 0.9 m ahead, to within 2 cm.
+  const double braking = v * options.reaction_time_s + v * v / (2 * options.deceleration_mps2);
+  const double stopping_time = options.reaction_time_s + v / options.deceleration_mps2;
+  const double closed = braking + options.moving_obstacle_speed_mps * stopping_time;
+  EXPECT_LE(closed, 0.9 - clearance + 1e-9);
+  EXPECT_GT(closed, 0.9 - clearance - 0.02);
+  // Far enough, full speed.
+  EXPECT_DOUBLE_EQ(LimitSpeedAmongMoving(0.6, 0.0, {Vec2(1.2, 0)}, options, 0.0), 0.6);
+}
+
+TEST(LimitSpeedAmongMovingTest, WhatStandsBesideTheCorridorLimitsToo) {
+  const SafetyOptions options;
+  // 0.6 m to the left of the path: clear of the disc, but it may step in while the robot
+  // brakes.
+  const std::vector<Vec2> beside = {Vec2(0.5, 0.6)};
+  EXPECT_DOUBLE_EQ(LimitSpeed(0.6, 0.0, beside, options), 0.6);
+  const double v = LimitSpeedAmongMoving(0.6, 0.0, beside, options, 0.0);
+  EXPECT_GT(v, 0);
+  EXPECT_LT(v, 0.6);
+  // Behind the robot it does not limit: driving on takes the robot away from it.
+  EXPECT_DOUBLE_EQ(LimitSpeedAmongMoving(0.6, 0.0, {Vec2(-0.6, 0.3)}, options, 0.0), 0.6);
+  EXPECT_DOUBLE_EQ(LimitSpeedAmongMoving(0.6, 0.0, {}, options, 0.0), 0.6);
+}
+
+TEST(LimitSpeedAmongMovingTest, AnOlderScanLeavesLessRoom) {
+  const SafetyOptions options;
+  const std::vector<Vec2> ahead = {Vec2(1.0, 0)};
+  const double fresh = LimitSpeedAmongMoving(0.6, 0.0, ahead, options, 0.0);
+  const double old = LimitSpeedAmongMoving(0.6, 0.0, ahead, options, 0.2);
+  EXPECT_LT(old, fresh);
+  EXPECT_GT(old, 0);
+  // Backing up is limited the same way, with the sign kept.
+  EXPECT_LT(LimitSpeedAmongMoving(-0.6, 0.0, {Vec2(-0.9, 0)}, options, 0.0), 0);
+  EXPECT_GT(LimitSpeedAmongMoving(-0.6, 0.0, {Vec2(-0.9, 0)}, options, 0.0), -0.6);
 }
 
 TEST(LimitSpeedTest, ATurningArcIsCheckedNotJustTheCorridorAhead) {

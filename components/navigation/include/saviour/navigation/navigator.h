@@ -125,6 +125,10 @@ struct NavigatorOptions {
   // wall_thickness_m) gives the laser few returns or none.
   // 0: the live scan only.
   double safety_memory_m = 1.2;
+  // The safety layer takes a return for a wall only in or next to a cell of the grid occupied
+  // for this many scans (1 s of the simulator's 10 Hz); anything else may move
+  // (LimitSpeedAmongMoving): a teammate it cannot hear, closing in.
+  int static_after_scans = 10;
   // The safety layer judges from where the robot is at Update's time: from the newest scan's
   // pose on, it drove on the commands Update gave since (the scan was on its way meanwhile).
   // A scan older than scan_timeout_s is none at all: the robot only turns on the spot.
@@ -189,8 +193,8 @@ class Navigator {
   // `target` (replanned every replan_period_s); nullopt: no path.
   std::optional<Vec2> PlannedTowards(const Vec2& target, double time_s);
   std::vector<Vec2> ObstaclePoints() const;  // live scan, map frame, one per sector
-  // LimitSpeed over the safety points, and with twice the braking distance from the returns
-  // that may be moving (ForMovingObstacles).
+  // LimitSpeed over the safety points, and LimitSpeedAmongMoving over the returns that may
+  // be moving.
   double SafeSpeed(double requested_mps, double angular_rps) const;
   // Probable or definite, and no teammate already stopped at it.
   bool Attracts(const Victim& victim) const;
@@ -201,13 +205,14 @@ class Navigator {
   Mode mode_before_escape_ = Mode::kExplore;  // what a finished escape returns to
   std::optional<Pose2> pose_;
   std::vector<Vec2> scan_points_;  // robot frame, valid returns only
-  // Those of them on floor the grid had seen clear (OccupancyGrid::SeenClearAt): something
-  // that moved in, perhaps a teammate closing in.
+  // Those of them where the grid knew no wall (static_after_scans): perhaps a teammate
+  // closing in.
   std::vector<Vec2> moving_points_;
   double scan_stamp_s_ = -1e18;             // no scan yet: as old as can be
   std::vector<Vec2> moving_safety_points_;  // moving_points_ as seen from the robot now
   std::deque<Command> commands_;            // those given within scan_timeout_s
   bool scan_fresh_ = false;                 // this update's scan is within scan_timeout_s
+  double scan_age_s_ = 0;                   // this update's
   std::vector<Vec2> safety_points_;  // what the safety layer sees: the scan and the grid nearby
   std::vector<std::pair<double, std::vector<Vec2>>> scan_memory_;  // (time, map-frame returns)
   double last_pose_time_ = 0;

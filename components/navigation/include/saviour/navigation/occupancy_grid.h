@@ -55,10 +55,11 @@ class OccupancyGrid {
   // none). Where the scan sees the wall, its returns stand alone: a cell's nearest point lies up
   // to a cell nearer than the wall, and so closed doors the robot fits through.
   void AppendOccupiedNear(const Pose2& pose, double radius_m, std::vector<Vec2>* points) const;
-  // Whether `point` (map frame) lies on floor the grid has seen clear: its cell crossed by
-  // beams more often than hit (by at least one hit's weight) and no occupied cell beside it.
-  // A return there is something that moved in since: another robot, a person.
-  bool SeenClearAt(const Vec2& point) const;
+  // Whether `point` (map frame) lies in or next to a cell occupied since at least `scans`
+  // scans before the newest: a return there is a wall the grid knew. One anywhere else (on
+  // floor seen clear, never seen, or where something has only just stood: what closes in
+  // marks the cells it leaves behind) may be something that moves.
+  bool OccupiedNear(const Vec2& point, int scans) const;
   // Whether at least `fraction` of the cells within radius_m of cell `index` in x and y (a
   // square) are unknown; cells outside the grid count as unknown. Stops counting once they are.
   bool UnknownNear(int index, double radius_m, double fraction) const;
@@ -78,6 +79,8 @@ class OccupancyGrid {
   std::vector<int8_t> value_;
   std::vector<uint8_t> known_;
   std::vector<uint16_t> blocked_, near_;
+  std::vector<uint32_t> occupied_since_;               // the scan a cell last became occupied in
+  uint32_t scans_ = 0;                                 // AddScan calls so far
   std::vector<int> inflation_offsets_, near_offsets_;  // (dx, dy) pairs within the radii
   mutable std::vector<int32_t> known_sums_;  // (width + 1) x (height + 1), for UnknownFraction
   mutable bool known_sums_stale_ = true;

@@ -17,6 +17,9 @@ struct SafetyOptions {
   double deceleration_mps2 = 1.0;          // the base's braking (and acceleration)
   double angular_acceleration_rps2 = 4.0;  // the base's
   double reaction_time_s = 0.15;           // one scan period plus latency
+  // How fast something that may move (a teammate running this same layer, unheard; a
+  // person) may come closer: the robot's own top speed.
+  double moving_obstacle_speed_mps = 0.6;
 };
 
 // Largest speed in [0, requested] (same sign) that, driving the arc of (requested,
@@ -25,10 +28,14 @@ struct SafetyOptions {
 double LimitSpeed(double requested_mps, double angular_rps,
                   const std::vector<Vec2>& points_robot_frame, const SafetyOptions& options);
 
-// For returns of something that may be closing in as fast as the robot (a teammate running
-// this same layer, unheard): both brake, so the robot keeps twice its braking distance from
-// them. LimitSpeed with these options allows exactly that.
-SafetyOptions ForMovingObstacles(const SafetyOptions& options);
+// LimitSpeed for returns of something that may itself move, from any side, at up to
+// options.moving_obstacle_speed_mps, from when the scan was taken (`scan_age_s` ago) until
+// the robot has stopped: the disc keeps that much more clearance at each point of its
+// braking arc, the more the later it gets there. What comes in from beside the corridor is
+// seen in time, not only what stands in it.
+double LimitSpeedAmongMoving(double requested_mps, double angular_rps,
+                             const std::vector<Vec2>& points_robot_frame,
+                             const SafetyOptions& options, double scan_age_s);
 
 }  // namespace saviour::navigation
 
