@@ -69,11 +69,9 @@ struct ExplorationPlanOptions {
   double turn_cost_m_per_rad = 2.0;
   // And this much more for a cell inside the map: an uncleared cell at its edge clears it and
   // shows new ground on the way, one inside clears only itself. 0: every uncleared cell alike.
-  // 30 (more than most paths: the edge first) with the gain cost below explores faster than
-  // the frontier baseline in the benchmark (docs/PERFORMANCE.md), but two robots that cannot
-  // hear each other meet in doors more often, and their safety layers do not always keep
-  // them apart: not yet the default.
-  double interior_cost_m = 3.0;
+  // 30, more than most paths: the edge first, then what the camera missed inside; with the
+  // gain cost below it explores faster than the frontier baseline (docs/PERFORMANCE.md).
+  double interior_cost_m = 30.0;
   // A cell is at the edge when at least this fraction of the grid cells within
   // frontier_radius_m (a square) is unknown: the unknown cells between diverging beams far
   // from the scanner, or behind a wall the target keeps its inflation distance from, are
@@ -85,7 +83,7 @@ struct ExplorationPlanOptions {
   // before a pocket behind a box. 0: off (20 m within 3 m measured best, with the interior
   // cost at 30).
   double gain_radius_m = 3.0;
-  double gain_cost_m = 0.0;
+  double gain_cost_m = 20.0;
 };
 
 struct NavigatorOptions {
