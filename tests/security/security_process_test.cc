@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -169,8 +170,8 @@ TEST_F(SecurityProcessTest, AParticipantWithoutACertificateIsIgnoredBothWays) {
     ASSERT_TRUE(secured_sub.WaitForOutput("subscribed", 30s)) << secured_sub.err();
     ASSERT_TRUE(plain_sub.WaitForOutput("subscribed", 30s)) << plain_sub.err();
     Subprocess intruder(Peer(Pub("/robot1/cmd_vel", 20, 8), vendor, 35));
-    ASSERT_EQ(plain_sub.Wait(60s), 0);
-    ASSERT_EQ(secured_sub.Wait(60s), 0);
+    ASSERT_EQ(plain_sub.Wait(60s), 0) << plain_sub.out() << plain_sub.err();
+    ASSERT_EQ(secured_sub.Wait(60s), 0) << secured_sub.out() << secured_sub.err();
     intruder.Wait(30s);
     EXPECT_GE(LastJsonLine(plain_sub.out())["received"], 1) << "control: the network works";
     EXPECT_EQ(LastJsonLine(secured_sub.out())["received"], 0) << secured_sub.err();
@@ -387,10 +388,12 @@ TEST_F(SecurityProcessTest, ASecuredMissionRunsAndHidesItsTopicsFromPlainPartici
                         60s);
     };
     // Navigation has a pose once its status stops saying "no SLAM pose yet" (health 0), and
-    // drives once cmd_vel flows.
+    // drives once cmd_vel flows. SLAM and navigation authenticate each other first: on a
+    // loaded machine that took longer than eight quick polls lasted, so poll by time.
     bool driving = false;
     std::string seen;
-    for (int attempt = 0; attempt < 8 && !driving; ++attempt) {
+    const auto give_up = std::chrono::steady_clock::now() + 150s;
+    while (!driving && std::chrono::steady_clock::now() < give_up) {
       auto status = echo("/robot1/status", 1);
       seen = status.out + status.err;
       if (status.exit_code != 0 || status.out.empty()) continue;
