@@ -1,5 +1,6 @@
 #include "saviour/navigation/safety.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace saviour::navigation {
@@ -36,8 +37,10 @@ double TimeToCover(double distance, double speed, const SafetyOptions& options) 
   if (distance <= reacting) return distance / speed;
   const double a = options.deceleration_mps2;
   const double braked = std::min(distance - reacting, speed * speed / (2 * a));
-  // braked = speed * tau - a tau^2 / 2, the earlier root.
-  return options.reaction_time_s + (speed - std::sqrt(speed * speed - 2 * a * braked)) / a;
+  // braked = speed * tau - a tau^2 / 2, the earlier root (at the stop the root's argument is
+  // 0 and may round below it).
+  const double root = std::sqrt(std::max(0.0, speed * speed - 2 * a * braked));
+  return options.reaction_time_s + (speed - root) / a;
 }
 
 }  // namespace
