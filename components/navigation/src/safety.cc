@@ -29,6 +29,11 @@ bool Touches(const Vec2& centre, double clearance, const std::vector<Vec2>& poin
   return false;
 }
 
+// How far the robot goes at `speed` for the reaction time and then braking to a stop.
+double BrakingDistance(double speed, const SafetyOptions& options) {
+  return speed * options.reaction_time_s + speed * speed / (2 * options.deceleration_mps2);
+}
+
 // The time the robot, at `speed` for the reaction time and then braking, takes to cover
 // `distance` (no more than its braking distance).
 double TimeToCover(double distance, double speed, const SafetyOptions& options) {
@@ -52,7 +57,7 @@ double LimitSpeed(double requested_mps, double angular_rps,
   const double speed = std::abs(requested_mps);
   const double clearance = options.robot_radius_m + options.margin_m;
   const double a = options.deceleration_mps2, t = options.reaction_time_s;
-  const double needed = speed * t + speed * speed / (2 * a);
+  const double needed = BrakingDistance(speed, options);
   const double curvature = std::isfinite(angular_rps) ? angular_rps / speed : 0.0;
   // How far along the arc the disc stays clear (up to what braking from `speed` needs).
   double free = needed + kStep;
@@ -79,8 +84,7 @@ double LimitSpeedAmongMoving(double requested_mps, double angular_rps,
   const double clearance = options.robot_radius_m + options.margin_m +
                            options.moving_obstacle_speed_mps * std::max(0.0, scan_age_s);
   auto can_stop_from = [&](double speed) {
-    const double needed =
-        speed * options.reaction_time_s + speed * speed / (2 * options.deceleration_mps2);
+    const double needed = BrakingDistance(speed, options);
     for (double s = kStep; s <= needed + kStep; s += kStep) {
       const double time = TimeToCover(std::min(s, needed), speed, options);
       const double grown = clearance + options.moving_obstacle_speed_mps * time;
