@@ -423,7 +423,9 @@ bool Supervisor::Impl::StartPending() {
   while (next_to_start_ < processes_.size() && !stopping_) {
     Process& process = processes_[next_to_start_];
     for (const TopicCondition& condition : process.spec.wait_for) {
-      if (options_.topic_watcher->WriterSeen(condition.topic, condition.domain)) continue;
+      if (options_.topic_watcher->WriterSeen(condition.topic, condition.domain, process.spec.dds)) {
+        continue;
+      }
       if (SecondsSince(waiting_since_) > condition.timeout_s) {
         BeginShutdown(process.spec.name + ": no writer of " + condition.topic + " in domain " +
                           std::to_string(condition.domain) + " within " +

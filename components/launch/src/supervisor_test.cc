@@ -235,13 +235,15 @@ TEST_F(SupervisorTest, SigintStopsEverythingCleanly) {
 class CountingWatcher : public TopicWatcher {
  public:
   explicit CountingWatcher(int polls_until_seen) : remaining_(polls_until_seen) {}
-  bool WriterSeen(const std::string& topic, int domain) override {
+  bool WriterSeen(const std::string& topic, int domain, const std::string& vendor) override {
     last_topic = topic;
     last_domain = domain;
+    last_vendor = vendor;
     return --remaining_ <= 0;
   }
   std::string last_topic;
   int last_domain = -1;
+  std::string last_vendor;
 
  private:
   int remaining_;
@@ -252,6 +254,7 @@ TEST_F(SupervisorTest, WaitForHoldsBackTheComponentAndTheOnesAfterIt) {
   Add("first", "echo first >> " + order);
   ComponentSpec& second = Add("second", "echo second >> " + order);
   second.wait_for.push_back({"/clock", 17, 30});
+  second.dds = "cyclonedds";
   Add("third", "echo third >> " + order);
   CountingWatcher watcher(5);
   SupervisorOptions options = Options();
@@ -265,6 +268,7 @@ TEST_F(SupervisorTest, WaitForHoldsBackTheComponentAndTheOnesAfterIt) {
   EXPECT_EQ(ReadFile(order).size(), std::string("first\nsecond\nthird\n").size());
   EXPECT_EQ(watcher.last_topic, "/clock");
   EXPECT_EQ(watcher.last_domain, 17);
+  EXPECT_EQ(watcher.last_vendor, "cyclonedds");
 }
 
 TEST_F(SupervisorTest, WaitForTimeoutEndsTheLaunchWithAnError) {

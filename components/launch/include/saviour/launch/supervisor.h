@@ -23,8 +23,10 @@ namespace saviour::launch {
 class TopicWatcher {
  public:
   virtual ~TopicWatcher() = default;
-  // Polled; the first call for a (topic, domain) starts watching it.
-  virtual bool WriterSeen(const std::string& topic, int domain) = 0;
+  // Polled; the first call for a (topic, domain, vendor) starts watching it. `vendor` is the
+  // DDS of the component that waits ("" = the launcher's own): a secured watcher must be on
+  // the writers' vendor to authenticate with them (docs/SECURITY.md, 'Mixed vendors').
+  virtual bool WriterSeen(const std::string& topic, int domain, const std::string& vendor) = 0;
 };
 
 struct SupervisorOptions {
