@@ -152,10 +152,11 @@ set_target_properties(routing_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_
 saviour_test(routing_hosts_test SRCS routing/routing_hosts_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 600)
 add_dependencies(routing_hosts_test saviour saviour-sim saviour-routing saviour-launch routing_probe)
-# DDS Security with real processes (docs/SECURITY.md): domains 33-40, 42-44 and 227.
+# DDS Security with real processes (docs/SECURITY.md): domains 33-40, 42-44, 61-62 and 227.
 saviour_test(security_process_test SRCS security/security_process_test.cc
   DEPS saviour_test_support nlohmann_json::nlohmann_json TIMEOUT 600)
-add_dependencies(security_process_test dds_peer saviour saviour-keystore saviour-sim)
+add_dependencies(security_process_test dds_peer saviour saviour-keystore saviour-sim
+                 saviour-navigation)
 # The same over UDP between two network namespaces, with a packet capture (root): subnets
 # 10.77.110-113, domain 44.
 saviour_test(security_wire_test SRCS security/security_wire_test.cc

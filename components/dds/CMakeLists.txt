@@ -28,6 +28,7 @@ saviour_library(saviour_dds
     src/node.cc
     src/parameters.cc
     src/qos.cc
+    src/stall_watchdog.cc
     src/type_support.cc
     fastdds/fastdds_backend.cc
     cyclonedds/cyclone_serdata.cc

@@ -50,7 +50,8 @@ class SecurityProcessTest : public ::testing::Test {
     fs::create_directories(root_);
     Run({kSaviour, "keystore", "create", Team()});
     Run({kSaviour, "keystore", "add", Team(), "/robot1/navigation", "/robot2/navigation",
-         "/robot1/victims", "/observer", "/sim", "/station/operator", "/station/routing"});
+         "/robot1/victims", "/observer", "/sim", "/station/operator", "/station/routing",
+         "/robot2/slam"});
     // An identity whose certificate (and permissions) expired yesterday.
     const std::time_t now = std::time(nullptr);
     Run({kSaviour, "keystore", "add", Team(), "/robot1/slam", "--not-before", Utc(now - 10 * 86400),
@@ -353,6 +354,35 @@ TEST_F(SecurityProcessTest, MixedVendorLinksWorkOnlyWhenCycloneBeginsTheHandshak
          "docs/SECURITY.md and this test";
 }
 
+// A secured navigation that hears the simulator but never a SLAM pose, and a secured SLAM
+// that hears no scan, exit with 75 so that the launcher's respawn gives them a fresh
+// participant: the way out of a handshake that stalled (docs/SECURITY.md, 'Stalled
+// handshakes'). Here the other side does not run at all, which looks the same to them.
+TEST_F(SecurityProcessTest, SecuredNodesWhoseFirstInputNeverComesExitForAFreshStart) {
+  const std::string env = "SAVIOUR_KEYSTORE=" + Team();
+  Subprocess sim({"/usr/bin/env", env, "SAVIOUR_ENCLAVE=/sim", kSaviour, "sim", "run", "--world",
+                  kWorlds + "/test_room.yaml", "--domain-base", "61", "--real-time-factor", "4",
+                  "--duration", "600"});
+  ASSERT_TRUE(sim.WaitForOutput("running", 30s)) << sim.err();
+  auto navigation = RunProcess(
+      {"/usr/bin/env", env, "SAVIOUR_ENCLAVE=/robot1/navigation", kSaviour, "navigation", "node",
+       "--robot", "robot1", "--use-sim-time", "--stall-timeout", "3", "--domain", "62"},
+      120s);
+  sim.Signal(SIGINT);
+  sim.Wait(30s);
+  EXPECT_EQ(navigation.exit_code, 75) << navigation.out << navigation.err;
+  EXPECT_NE(navigation.err.find("/robot1/navigation: no SLAM pose within 3 s on a secured link"),
+            std::string::npos)
+      << navigation.err;
+  EXPECT_EQ(navigation.out.find("scans 0,"), std::string::npos) << navigation.out;
+  // No simulator now: SLAM hears no scan.
+  auto slam = RunProcess({"/usr/bin/env", env, "SAVIOUR_ENCLAVE=/robot2/slam", kSaviour, "slam",
+                          "node", "--robot", "robot2", "--stall-timeout", "2", "--domain", "62"},
+                         120s);
+  EXPECT_EQ(slam.exit_code, 75) << slam.out << slam.err;
+  EXPECT_NE(slam.err.find("no scan within 2 s on a secured link"), std::string::npos) << slam.err;
+}
+
 // The whole mission with one switch: `secure:=true` makes the keystore, issues every
 // component's enclave and runs the simulator, SLAM, victim detection and navigation secured.
 // A plain participant in robot1's domain meanwhile sees none of its topics. Run on each vendor
@@ -405,7 +435,8 @@ TEST_F(SecurityProcessTest, ASecuredMissionRunsAndHidesItsTopicsFromPlainPartici
       seen = commands.out + commands.err;
       driving = commands.exit_code == 0;
     }
-    EXPECT_TRUE(driving) << "navigation never drove on a SLAM pose; last seen: " << seen;
+    EXPECT_TRUE(driving) << "navigation never drove on a SLAM pose; last seen: " << seen
+                         << "\nlaunch: " << launch.err();
     auto plain = RunProcess(
         {kSaviour, "topic", "list", "--domain", "43", "--dds", vendor, "--wait", "6"}, 60s);
     auto listed = RunProcess(
@@ -418,10 +449,15 @@ TEST_F(SecurityProcessTest, ASecuredMissionRunsAndHidesItsTopicsFromPlainPartici
     EXPECT_NE(listed.out.find("/robot1/scan"), std::string::npos) << listed.out << listed.err;
     EXPECT_NE(launch.out().find("sim exited with code 0"), std::string::npos) << launch.out();
     EXPECT_EQ(launch.out().find("DDS Security refused"), std::string::npos) << launch.out();
+    // The last run's summary: a run that gave up on a stalled handshake has one of its own.
     const std::string navigation = Read(run_dir + "/robot1.navigation.log");
-    EXPECT_EQ(navigation.find("poses 0,"), std::string::npos) << navigation;
-    EXPECT_EQ(navigation.find("scans 0,"), std::string::npos) << navigation;
-    EXPECT_EQ(navigation.find("cmd_vel 0,"), std::string::npos) << navigation;
+    const size_t summary_at = navigation.rfind("scans ");
+    ASSERT_NE(summary_at, std::string::npos) << navigation;
+    const std::string summary = navigation.substr(summary_at);
+    EXPECT_EQ(summary.find("poses 0,"), std::string::npos)
+        << navigation << "\nslam: " << Read(run_dir + "/robot1.slam.log");
+    EXPECT_EQ(summary.find("scans 0,"), std::string::npos) << navigation;
+    EXPECT_EQ(summary.find("cmd_vel 0,"), std::string::npos) << navigation;
     const std::string sim = Read(run_dir + "/sim.log");
     const size_t explored = sim.find("explored ");
     ASSERT_NE(explored, std::string::npos) << sim;

@@ -1,7 +1,8 @@
 // saviour-navigation (run as `saviour navigation ...`):
 //
 //   saviour navigation node --robot robot1 [--team robot1,robot2,robot3] [--mode explore]
-//       [--station X Y] --domain 11 --use-sim-time [-p field.walls.gain:=0.6 ...]
+//       [--station X Y] [--stall-timeout 60] --domain 11 --use-sim-time
+//       [-p field.walls.gain:=0.6 ...]
 //
 // `node` takes the standard node arguments (--dds, --qos-file, --params-file, -p, --log-level).
 
@@ -12,13 +13,15 @@
 #include <sstream>
 
 #include "navigation_node.h"
+#include "saviour/dds/stall_watchdog.h"
 
 namespace {
 
 using saviour::navigation::Mode;
 
 int RunNode(const std::string& robot, const std::string& team, const std::string& mode,
-            const std::vector<double>& station, const std::vector<std::string>& extras) {
+            const std::vector<double>& station, int stall_timeout_s,
+            const std::vector<std::string>& extras) {
   saviour::dds::NodeOptions defaults;
   defaults.name = "navigation";
   auto node_options = saviour::dds::ParseNodeArguments(extras, defaults);
@@ -55,9 +58,12 @@ int RunNode(const std::string& robot, const std::string& team, const std::string
               node.value()->node().use_sim_time() ? " (sim time)" : "", mode.c_str(),
               options.teammates.size());
   std::fflush(stdout);
-  node.value()->node().executor().Spin();
+  // SLAM restarts itself sooner (30 s) when its own inputs stall: one restart at a time.
+  const bool went_on = saviour::dds::SpinUnlessStalled(
+      node.value()->node(), std::chrono::seconds(stall_timeout_s), "SLAM pose",
+      [&] { return node.value()->counters().poses > 0; });
   std::printf("%s", node.value()->Summary().c_str());
-  return 0;
+  return went_on ? 0 : saviour::dds::kExitStalled;
 }
 
 }  // namespace
@@ -67,6 +73,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string robot = "robot1", team, mode = "explore";
   std::vector<double> station;
+  int stall_timeout_s = 60;
   CLI::App* node = app.add_subcommand("node", "Navigate one robot on DDS");
   node->add_option("--robot", robot, "Robot id: topics /<robot>/scan, /<robot>/pose, ...");
   node->add_option("--team", team,
@@ -78,7 +85,11 @@ int main(int argc, char** argv) {
                    "Station position X Y (map frame) for the "
                    "accessibility force")
       ->expected(2);
+  node->add_option("--stall-timeout", stall_timeout_s,
+                   "Secured only: wall seconds to wait for the first SLAM pose before exiting "
+                   "with 75, for the launcher to restart it (docs/SECURITY.md); 0 = no limit")
+      ->check(CLI::NonNegativeNumber);
   node->allow_extras();
   CLI11_PARSE(app, argc, argv);
-  return RunNode(robot, team, mode, station, node->remaining());
+  return RunNode(robot, team, mode, station, stall_timeout_s, node->remaining());
 }

@@ -1,6 +1,7 @@
 // saviour-slam: the segment SLAM offline over a CARMEN log, or live on DDS.
 //   saviour-slam run --carmen IN.clf --out OUT.tum [--timing]
 //   saviour-slam node --robot robot1 --domain 11 --use-sim-time [--initial-pose X Y YAW]
+//       [--stall-timeout 30]
 //   saviour-slam consistency --carmen IN.clf --tum A.tum [--tum B.tum ...] [--window N]
 // `node` takes the standard node arguments too (--dds, --qos-file, --params-file,
 // -p name:=value, --log-level); its parameters are listed in components/slam/README.md.
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "saviour/dds/executor.h"
+#include "saviour/dds/stall_watchdog.h"
 #include "saviour/slam/carmen_reader.h"
 #include "saviour/slam/map_consistency.h"
 #include "saviour/slam/segment_slam.h"
@@ -173,8 +175,9 @@ int RunConsistency(const std::string& carmen_path, const std::vector<std::string
   return 0;
 }
 
-// `node`: SlamNode on DDS until SIGINT/SIGTERM; prints the counters on exit.
-int RunNode(const std::string& robot, const std::vector<double>& initial_pose,
+// `node`: SlamNode on DDS until SIGINT/SIGTERM; prints the counters on exit. Secured, exits
+// with 75 when no scan came within `stall_timeout_s` (dds/stall_watchdog.h).
+int RunNode(const std::string& robot, const std::vector<double>& initial_pose, int stall_timeout_s,
             const std::vector<std::string>& extras) {
   for (const auto& e : extras) {
     if (e == "--namespace") {
@@ -218,14 +221,16 @@ int RunNode(const std::string& robot, const std::vector<double>& initial_pose,
               options.value().map_from_odom.x, options.value().map_from_odom.y,
               options.value().map_from_odom.theta);
   std::fflush(stdout);
-  node.value()->node().executor().Spin();
+  const bool went_on = saviour::dds::SpinUnlessStalled(
+      node.value()->node(), std::chrono::seconds(stall_timeout_s), "scan",
+      [&] { return node.value()->counters().scans_received > 0; });
   node.value()->PublishSegmentMap();
   std::printf("%s", node.value()->Summary().c_str());
   std::vector<double> totals;
   for (const StageTimings& t : node.value()->slam().timings()) totals.push_back(t.total_ms);
   std::printf("time_per_scan_median_ms %.4f\ntime_per_scan_p99_ms %.4f\n", Quantile(totals, 0.5),
               Quantile(totals, 0.99));
-  return 0;
+  return went_on ? 0 : saviour::dds::kExitStalled;
 }
 
 }  // namespace
@@ -252,6 +257,11 @@ int main(int argc, char** argv) {
   node->add_option("--initial-pose", initial_pose,
                    "The robot's start pose in the map frame: x y yaw (m, m, rad); default 0 0 0")
       ->expected(3);
+  int stall_timeout_s = 30;
+  node->add_option("--stall-timeout", stall_timeout_s,
+                   "Secured only: wall seconds to wait for the first scan before exiting with "
+                   "75, for the launcher to restart it (docs/SECURITY.md); 0 = no limit")
+      ->check(CLI::NonNegativeNumber);
   node->allow_extras();
   node->footer(
       "Node arguments: --domain D --use-sim-time --dds VENDOR --qos-file F --params-file F\n"
@@ -280,7 +290,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
 
   CLI11_PARSE(app, argc, argv);
-  if (*node) return RunNode(robot, initial_pose, node->remaining());
+  if (*node) return RunNode(robot, initial_pose, stall_timeout_s, node->remaining());
   if (*consistency) return RunConsistency(carmen, tums, consistency_options);
   return Run(carmen, out, timing, !no_loop, online, overrides);
 }
