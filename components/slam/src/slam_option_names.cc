@@ -55,6 +55,8 @@ std::vector<Field> Fields(SegmentSlamOptions* o) {
       n("loop_search_growth", &o->loop_search_growth),
       n("loop_urgent_m", &o->loop_urgent_m),
       n("loop_min_match_fraction", &o->loop_min_match_fraction),
+      n("loop_min_match_fraction_per_m", &o->loop_min_match_fraction_per_m),
+      n("loop_min_match_fraction_cap", &o->loop_min_match_fraction_cap),
       n("loop_max_rms_m", &o->loop_max_rms_m),
       n("loop_translation_radius_m", &o->loop_translation_radius_m),
       n("loop_rotation_window_deg", &o->loop_rotation_window_deg),

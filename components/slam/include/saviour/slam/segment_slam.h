@@ -92,6 +92,11 @@ struct SegmentSlamOptions {
   double loop_rotation_window_deg = 12.0;
   double loop_translation_radius_m = 4.0;
   double loop_min_match_fraction = 0.55;
+  // A closure that would move the robot far needs more of its scan to agree: a similar-looking
+  // place (the office's twin corridors) matches partly at an offset. The fraction needed grows
+  // by this much per metre of shift, up to the cap.
+  double loop_min_match_fraction_per_m = 0.2;
+  double loop_min_match_fraction_cap = 0.75;
   double loop_max_rms_m = 0.04;
   // Closures that would move the keyframe less than this are not added (nothing to correct).
   double loop_min_correction_m = 0.05;
