@@ -259,6 +259,17 @@ bool SegmentSlam::TryLoopClosure(int k, const ExtractionResult& extraction) {
   return false;
 }
 
+bool PlausibleLoopCorrection(const SegmentSlamOptions& o, double shift_m, double turn_deg,
+                             double path_m, double match_fraction) {
+  const double fraction_needed =
+      std::min(o.loop_min_match_fraction_cap,
+               o.loop_min_match_fraction + o.loop_min_match_fraction_per_m * shift_m);
+  return shift_m <= o.loop_max_shift_m + o.loop_max_shift_per_m * path_m &&
+         turn_deg <= std::min(o.loop_max_turn_cap_deg,
+                              o.loop_max_turn_deg + o.loop_max_turn_deg_per_m * path_m) &&
+         match_fraction >= fraction_needed;
+}
+
 bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extraction) {
   const SegmentSlamOptions& o = options_;
   const std::vector<Pose2>& nodes = graph_.nodes();
@@ -280,16 +291,8 @@ bool SegmentSlam::TryLoopEdge(int k, int best, const ExtractionResult& extractio
   }
   const double shift = (m.pose.translation() - current.translation()).norm();
   const double turn_deg = RadToDeg(std::abs(NormalizeAngle(m.pose.theta - current.theta)));
-  // Drift cannot exceed a few percent of the path since the candidate: a larger correction is
-  // a false match (a similar-looking place). So is a far correction from a partial match.
   const double path = keyframe_path_m_[k] - keyframe_path_m_[best];
-  const double fraction_needed =
-      std::min(o.loop_min_match_fraction_cap,
-               o.loop_min_match_fraction + o.loop_min_match_fraction_per_m * shift);
-  if (shift > o.loop_max_shift_m + o.loop_max_shift_per_m * path ||
-      turn_deg > std::min(o.loop_max_turn_cap_deg,
-                          o.loop_max_turn_deg + o.loop_max_turn_deg_per_m * path) ||
-      m.match_fraction < fraction_needed) {
+  if (!PlausibleLoopCorrection(o, shift, turn_deg, path, m.match_fraction)) {
     if (debug_)
       std::fprintf(stderr, "loop reject %d-%d shift %.2f turn %.2f frac %.2f\n", best, k, shift,
                    turn_deg, m.match_fraction);

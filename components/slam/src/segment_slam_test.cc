@@ -68,6 +68,20 @@ TEST(SegmentSlamTest, TracksSyntheticLoopWithBiasedOdometry) {
   EXPECT_EQ(slam.timings().size(), truth.size());
 }
 
+// The office bench's false closure: 0.9 m, 100 m of path back, 57 % of the scan agreeing.
+TEST(SegmentSlamTest, AFarLoopCorrectionNeedsMoreOfTheScanToAgree) {
+  const SegmentSlamOptions o;
+  EXPECT_FALSE(PlausibleLoopCorrection(o, 0.9, 0.1, 100.0, 0.57));
+  EXPECT_TRUE(PlausibleLoopCorrection(o, 0.9, 0.1, 100.0, 0.78));
+  EXPECT_TRUE(PlausibleLoopCorrection(o, 0.1, 0.1, 100.0, 0.58));  // near: about the base gate
+  EXPECT_FALSE(PlausibleLoopCorrection(o, 0.1, 0.1, 100.0, 0.54));
+  // The fraction needed stops growing at the cap (aces: 2.16 m at 82 %)...
+  EXPECT_TRUE(PlausibleLoopCorrection(o, 2.16, 0.5, 150.0, 0.76));
+  // ... and the drift bound still holds: 2.16 m is too far 50 m back.
+  EXPECT_FALSE(PlausibleLoopCorrection(o, 2.16, 0.5, 50.0, 0.95));
+  EXPECT_FALSE(PlausibleLoopCorrection(o, 0.2, 9.0, 150.0, 0.95));  // turned past the cap
+}
+
 TEST(SegmentSlamTest, DegenerateScanFallsBackToOdometry) {
   SegmentSlam slam(CreateSegmentSlamOptions());
   std::mt19937 rng(1);

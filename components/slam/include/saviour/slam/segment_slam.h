@@ -148,6 +148,13 @@ struct TrajectoryPoint {
   bool matched = false;
 };
 
+// Whether a loop closure's correction of the current keyframe (shift and turn, from a match of
+// `match_fraction` of its scan) is believable `path_m` along the path since the candidate:
+// drift stays within a few percent of the path, and the farther a closure would move the
+// robot, the more of the scan must agree (a similar-looking place matches partly at an offset).
+bool PlausibleLoopCorrection(const SegmentSlamOptions& options, double shift_m, double turn_deg,
+                             double path_m, double match_fraction);
+
 class SegmentSlam {
  public:
   explicit SegmentSlam(const SegmentSlamOptions& options);
