@@ -7,8 +7,8 @@
 namespace saviour::launch {
 namespace {
 
-// A secured participant whose handshake with a writer's stalled never sees that writer
-// (docs/SECURITY.md, 'Stalled handshakes'); a new participant handshakes afresh.
+// A secured participant whose handshake with the writer's participant stalled never sees
+// that writer (docs/SECURITY.md, 'Stalled handshakes'); a new participant handshakes afresh.
 constexpr std::chrono::seconds kSecuredRejoinAfter(10);
 
 }  // namespace
