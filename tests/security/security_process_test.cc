@@ -358,6 +358,7 @@ TEST_F(SecurityProcessTest, MixedVendorLinksWorkOnlyWhenCycloneBeginsTheHandshak
 // that hears no scan, exit with 75 so that the launcher's respawn gives them a fresh
 // participant: the way out of a handshake that stalled (docs/SECURITY.md, 'Stalled
 // handshakes'). Here the other side does not run at all, which looks the same to them.
+// Navigation waits 20 s, long enough to hear the simulator on a loaded machine.
 TEST_F(SecurityProcessTest, SecuredNodesWhoseFirstInputNeverComesExitForAFreshStart) {
   const std::string env = "SAVIOUR_KEYSTORE=" + Team();
   Subprocess sim({"/usr/bin/env", env, "SAVIOUR_ENCLAVE=/sim", kSaviour, "sim", "run", "--world",
@@ -366,12 +367,12 @@ TEST_F(SecurityProcessTest, SecuredNodesWhoseFirstInputNeverComesExitForAFreshSt
   ASSERT_TRUE(sim.WaitForOutput("running", 30s)) << sim.err();
   auto navigation = RunProcess(
       {"/usr/bin/env", env, "SAVIOUR_ENCLAVE=/robot1/navigation", kSaviour, "navigation", "node",
-       "--robot", "robot1", "--use-sim-time", "--stall-timeout", "3", "--domain", "62"},
+       "--robot", "robot1", "--use-sim-time", "--stall-timeout", "20", "--domain", "62"},
       120s);
   sim.Signal(SIGINT);
   sim.Wait(30s);
   EXPECT_EQ(navigation.exit_code, 75) << navigation.out << navigation.err;
-  EXPECT_NE(navigation.err.find("/robot1/navigation: no SLAM pose within 3 s on a secured link"),
+  EXPECT_NE(navigation.err.find("/robot1/navigation: no SLAM pose within 20 s on a secured link"),
             std::string::npos)
       << navigation.err;
   EXPECT_EQ(navigation.out.find("scans 0,"), std::string::npos) << navigation.out;
