@@ -60,7 +60,10 @@ target_link_libraries(lossy_link_test PRIVATE saviour_test_support nlohmann_json
 add_dependencies(lossy_link_test dds_peer)
 add_test(NAME LossyLinkTest.FastDdsWriters COMMAND lossy_link_test --gtest_filter=*/fastdds_to_*)
 add_test(NAME LossyLinkTest.CycloneWriters COMMAND lossy_link_test --gtest_filter=*/cyclonedds_to_*)
+add_test(NAME DeafHostTest.NodesStopWhenEveryIncomingPacketIsDropped
+         COMMAND lossy_link_test --gtest_filter=DeafHostTest.*)
 set_tests_properties(LossyLinkTest.FastDdsWriters LossyLinkTest.CycloneWriters PROPERTIES TIMEOUT 300)
+set_tests_properties(DeafHostTest.NodesStopWhenEveryIncomingPacketIsDropped PROPERTIES TIMEOUT 120)
 
 # Every C++ file is clang-formatted (.clang-format, Google base).
 find_program(CLANG_FORMAT clang-format)

@@ -1,7 +1,8 @@
 // Reliable delivery over a lossy link between two hosts, for every vendor pair: two network
 // namespaces on a virtual switch, 20 % of incoming UDP packets dropped in each by nftables
 // (this kernel has no tc netem), DDS over UDP only (no shared memory, which would bypass the
-// link). Every sample must arrive, in order. Needs root (ip netns, nft).
+// link). Every sample must arrive, in order. And a host that hears nothing must still stop.
+// Needs root (ip netns, nft).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -111,5 +112,23 @@ INSTANTIATE_TEST_SUITE_P(VendorPairs, LossyLinkTest,
                          [](const auto& test) {
                            return std::get<0>(test.param) + "_to_" + std::get<1>(test.param);
                          });
+
+// A host that hears nothing at all, not even itself, must still be able to stop: Cyclone's
+// default receive threads wait for a datagram they send themselves, so its node hung on exit
+// until the backend chose one polling receive thread.
+TEST(DeafHostTest, NodesStopWhenEveryIncomingPacketIsDropped) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns and nft";
+  VirtualNetwork network(5, {"deaf"});
+  ASSERT_TRUE(network.ok()) << network.error();
+  ASSERT_TRUE(network.Deafen("deaf"));
+  for (const std::string vendor : {"fastdds", "cyclonedds"}) {
+    SCOPED_TRACE(vendor);
+    Subprocess sub(network.In("deaf", {kPeer, "sub", "--qos", "events", "--expect", "1",
+                                       "--timeout", "2", "--dds", vendor, "--domain", "55"}));
+    EXPECT_EQ(sub.Wait(30s), 0) << "still running 30 s after a 2 s wait, or failed: " << sub.err();
+    EXPECT_EQ(LastJsonLine(sub.out())["received"], 0);
+  }
+  EXPECT_GT(network.Dropped("deaf"), 0) << "nothing was dropped: the test proved nothing";
+}
 
 }  // namespace

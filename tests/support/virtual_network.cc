@@ -98,6 +98,10 @@ bool VirtualNetwork::BlockMulticast(const std::string& host) {
   return AddRule(host, "iifname eth0 ip daddr 224.0.0.0/4 counter drop");
 }
 
+bool VirtualNetwork::Deafen(const std::string& host) {
+  return AddRule(host, "meta l4proto udp counter drop");
+}
+
 long VirtualNetwork::Dropped(const std::string& host) const {
   Subprocess list({"/usr/sbin/ip", "netns", "exec", Namespace(host), "/usr/sbin/nft", "list",
                    "table", "inet", "saviour_test"});

@@ -34,6 +34,8 @@ class VirtualNetwork {
   bool SetOutgoingBandwidth(const std::string& host, int kbit_per_s);
   // Drops every multicast packet `host` receives: discovery must then be unicast.
   bool BlockMulticast(const std::string& host);
+  // Drops every UDP packet `host` receives, its own to itself over loopback included.
+  bool Deafen(const std::string& host);
   // Packets dropped by the rules above on `host` so far.
   long Dropped(const std::string& host) const;
 

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <map>
 #include <mutex>
@@ -40,6 +41,66 @@ std::string PolicyName(uint32_t id) {
     default:
       return "POLICY_" + std::to_string(id);
   }
+}
+
+// What we change in Cyclone's defaults; a CYCLONEDDS_URI given by the user comes after it and
+// may change it back. Cyclone 0.10 on Linux gives each socket a thread blocked in recvmsg()
+// and, on shutdown, wakes it with a datagram sent to itself; when incoming packets are dropped
+// (a firewall, a lossy radio) deleting the last participant waits for that thread forever.
+// One receive thread polls every socket and stops without the network (upstream made this its
+// default later for the same reason, eclipse-cyclonedds/cyclonedds#1920).
+constexpr char kDefaultConfig[] =
+    "<Internal><MultipleReceiveThreads>false</MultipleReceiveThreads></Internal>";
+
+// The Cyclone domains this process created, shared by its participants in each and deleted
+// with the last of them (an explicitly created domain outlives its participants).
+class Domains {
+ public:
+  Status Acquire(int domain_id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = domains_.find(domain_id);
+    if (it != domains_.end()) {
+      ++it->second.participants;
+      return Status();
+    }
+    std::string config = kDefaultConfig;
+    const char* user_config = std::getenv("CYCLONEDDS_URI");
+    if (user_config != nullptr && *user_config != '\0') config += std::string(",") + user_config;
+    dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.c_str());
+    if (domain == DDS_RETCODE_PRECONDITION_NOT_MET) {
+      domain = 0;  // created by someone else in this process, with the configuration they chose
+    } else if (domain < 0) {
+      return Status::Error(
+          Error("Cyclone DDS could not create domain " + std::to_string(domain_id) +
+                    " from its configuration" +
+                    (user_config != nullptr ? std::string(" (CYCLONEDDS_URI=") + user_config + ")"
+                                            : std::string()),
+                domain));
+    }
+    domains_[domain_id] = {domain, 1};
+    return Status();
+  }
+
+  void Release(int domain_id) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = domains_.find(domain_id);
+    if (it == domains_.end() || --it->second.participants > 0) return;
+    if (it->second.handle > 0) dds_delete(it->second.handle);
+    domains_.erase(it);
+  }
+
+ private:
+  struct Domain {
+    dds_entity_t handle;  // 0: not ours to delete
+    int participants;
+  };
+  std::mutex mutex_;
+  std::map<int, Domain> domains_;
+};
+
+Domains& ProcessDomains() {
+  static Domains* domains = new Domains;  // never destroyed: participants may outlive statics
+  return *domains;
 }
 
 // The profile as Cyclone QoS (docs/QOS.md has the mapping and what Cyclone cannot express).
@@ -224,9 +285,12 @@ class CycloneParticipant : public Participant {
       : domain_id_(domain_id), on_discovery_(std::move(on_discovery)) {}
   ~CycloneParticipant() override {
     if (participant_ > 0) dds_delete(participant_);  // deletes every contained entity
+    if (domain_acquired_) ProcessDomains().Release(domain_id_);
   }
 
   Status Init(const ParticipantOptions& options) {
+    if (Status s = ProcessDomains().Acquire(options.domain_id); !s.ok()) return s;
+    domain_acquired_ = true;
     dds_qos_t* qos = dds_create_qos();
     dds_qset_entity_name(qos, options.name.empty() ? "saviour" : options.name.c_str());
     if (options.security) AddSecurityProperties(*options.security, qos);
@@ -386,6 +450,7 @@ class CycloneParticipant : public Participant {
   }
 
   int domain_id_;
+  bool domain_acquired_ = false;
   std::function<void(const DiscoveredEndpoint&)> on_discovery_;
   dds_entity_t participant_ = 0;
   std::mutex mutex_;
