@@ -117,8 +117,14 @@ void Executor::Notify(const std::weak_ptr<Waitable>& waitable) {
   if (!strong) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    // Already queued: the queue holds a reference, so `strong` is not the last one.
-    if (strong->queued_) return;
+    if (strong->queued_) {
+      // Let go while the queue, which holds a reference, cannot be drained: once unlocked,
+      // the executor may run it and the owner drop theirs, making `strong` the last one, and
+      // the subscription would be destroyed here, on a DDS thread inside its own reader's
+      // callback (Cyclone then waits for that callback to return: a deadlock).
+      strong.reset();
+      return;
+    }
     strong->queued_ = true;
     ready_.push_back(std::move(strong));
   }
