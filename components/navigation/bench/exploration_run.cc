@@ -40,7 +40,9 @@ class Team : public simulator::SimulationListener {
         robot.slam = std::make_unique<slam::SegmentSlam>(options.slam);
       }
       if (options.explorer == Explorer::kField) {
-        robot.navigator = std::make_unique<Navigator>(options.navigator);
+        NavigatorOptions navigator = options.navigator;
+        navigator.team_size = n;
+        robot.navigator = std::make_unique<Navigator>(navigator);
         if (options.goal) {
           Order order;
           order.kind = Order::Kind::kGoal;

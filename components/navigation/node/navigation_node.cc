@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "conversion.h"
@@ -15,10 +16,19 @@ std::chrono::nanoseconds PeriodOf(double rate_hz) {
   return std::chrono::nanoseconds(static_cast<int64_t>(1e9 / rate_hz));
 }
 
+// The navigator's options for this robot's team: itself and every other id of --team.
+NavigatorOptions WithTeamSize(const NavigationNodeOptions& options) {
+  std::set<std::string> team(options.teammates.begin(), options.teammates.end());
+  team.insert(options.robot_id);
+  NavigatorOptions navigator = options.navigator;
+  navigator.team_size = static_cast<int>(team.size());
+  return navigator;
+}
+
 }  // namespace
 
 NavigationNode::NavigationNode(const NavigationNodeOptions& options)
-    : options_(options), navigator_(options.navigator) {}
+    : options_(options), navigator_(WithTeamSize(options)) {}
 
 Result<std::unique_ptr<NavigationNode>> NavigationNode::Create(
     const NavigationNodeOptions& options) {

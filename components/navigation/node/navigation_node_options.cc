@@ -82,6 +82,7 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("safety_memory_m", &o.safety_memory_m);
   b.Bind("static_after_scans", &o.static_after_scans);
   b.Bind("exploration.turn_cost_m_per_rad", &o.exploration.turn_cost_m_per_rad);
+  b.Bind("exploration.solo_turn_cost_m_per_rad", &o.exploration.solo_turn_cost_m_per_rad);
   if (Status s = b.Apply(parameters, "navigation"); !s.ok()) return s;
   if (o.max_speed_mps <= 0 || o.repeller_period_s <= 0 || o.obstacle_sectors < 4 ||
       o.field.walls.influence_m <= 0 || o.coverage.cell_m <= 0 || !(o.blocked_step_rad > 0) ||

@@ -344,9 +344,11 @@ std::optional<Vec2> Navigator::PlannedExploration(double time_s) {
     constexpr double kNotATarget = std::numeric_limits<double>::infinity();
     // A target off the robot's heading costs the turn to it: without that the nearest cell
     // flips from one side to the other as the camera clears them, and the robot zigzags.
+    const double turn_cost_m_per_rad =
+        options_.team_size > 1 ? plan.turn_cost_m_per_rad : plan.solo_turn_cost_m_per_rad;
     auto turn_cost = [&](const Vec2& centre) {
       const Vec2 d = centre - here;
-      return plan.turn_cost_m_per_rad * std::abs(WrapAngle(std::atan2(d.y(), d.x()) - pose_->yaw));
+      return turn_cost_m_per_rad * std::abs(WrapAngle(std::atan2(d.y(), d.x()) - pose_->yaw));
     };
     auto any = [&](int cell) {
       if (!wanted(cell)) return kNotATarget;

@@ -324,13 +324,17 @@ TEST(NavigatorTest, ExploresTowardsUnclearedSpaceAndAvoidsAWallAhead) {
 // the nearest uncleared cells, past the wedge's 3.5 m rim, are to its right (+x); the next
 // nearest, past the wedge's side, ahead (+y). Both lie well inside the scanned half-disc,
 // whose back edge (x = 0, 2.5 m behind) borders unknown ground; the unknown cells between its
-// 1-degree beams beyond 5.7 m are no edge. Returns force 4.
+// 1-degree beams beyond 5.7 m are no edge. Returns force 4 for a robot in a team of
+// `team_size` (alone, solo_turn_cost_m_per_rad replaces the turn cost).
 Vec2 ExplorationPull(double turn_cost_m_per_rad, double teammate_margin_m,
                      const std::optional<Vec2>& teammate, double interior_cost_m = 0,
-                     double gain_cost_m = 0) {
+                     double gain_cost_m = 0, int team_size = 2,
+                     double solo_turn_cost_m_per_rad = 0.5) {
   NavigatorOptions options = Options(Mode::kExplore);
   options.coverage.clear_range_m = 3.5;  // the geometry above
+  options.team_size = team_size;
   options.exploration.turn_cost_m_per_rad = turn_cost_m_per_rad;
+  options.exploration.solo_turn_cost_m_per_rad = solo_turn_cost_m_per_rad;
   options.exploration.teammate_margin_m = teammate_margin_m;
   options.exploration.interior_cost_m = interior_cost_m;
   options.exploration.gain_cost_m = gain_cost_m;
@@ -346,6 +350,14 @@ TEST(NavigatorTest, ExplorationPrefersTargetsAheadByTheirTurnCost) {
   const Vec2 nearest = ExplorationPull(0, 1e12, std::nullopt);
   EXPECT_GT(nearest.x(), std::abs(nearest.y())) << nearest.transpose();  // to the right
   const Vec2 ahead = ExplorationPull(1, 1e12, std::nullopt);
+  EXPECT_GT(ahead.y(), std::abs(ahead.x())) << ahead.transpose();
+}
+
+TEST(NavigatorTest, ALoneRobotChoosesItsTargetByTheSoloTurnCost) {
+  // The team's turn cost (1) would send it ahead; alone, the solo cost decides.
+  const Vec2 nearest = ExplorationPull(1, 1e12, std::nullopt, 0, 0, 1, 0);
+  EXPECT_GT(nearest.x(), std::abs(nearest.y())) << nearest.transpose();
+  const Vec2 ahead = ExplorationPull(0, 1e12, std::nullopt, 0, 0, 1, 1);
   EXPECT_GT(ahead.y(), std::abs(ahead.x())) << ahead.transpose();
 }
 

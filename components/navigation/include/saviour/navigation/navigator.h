@@ -65,8 +65,12 @@ struct ExplorationPlanOptions {
   // closer to, straight-line, by more than this is left to it, unless nothing else is left
   // (a Voronoi split of the frontier, as in multi-robot exploration). 1e12: off.
   double teammate_margin_m = 1.0;
-  // Target choice: path length plus this much per radian the target lies off the heading.
+  // Target choice: path length plus this much per radian the target lies off the heading,
+  // for a robot in a team; alone (NavigatorOptions::team_size 1), the solo cost instead.
+  // Measured (docs/PERFORMANCE.md): a lone robot clears more at 0.5 (office 82 % at 2 min,
+  // 71 % at 2); in teams 2 is better by 3-5 points at 2 min (robots keep to their own ways).
   double turn_cost_m_per_rad = 2.0;
+  double solo_turn_cost_m_per_rad = 0.5;
   // And this much more for a cell inside the map: an uncleared cell at its edge clears it and
   // shows new ground on the way, one inside clears only itself. 0: every uncleared cell alike.
   // 30, more than most paths: the edge first, then what the camera missed inside; with the
@@ -92,6 +96,9 @@ struct NavigatorOptions {
   CoverageOptions coverage;
   ExplorationPlanOptions exploration;
   Mode initial_mode = Mode::kExplore;
+  // Robots in the team, this one included (the node's --team): 1 is alone, whether or not it
+  // ever hears anyone; a team that cannot hear each other is still a team.
+  int team_size = 1;
   double max_speed_mps = 0.6;
   double max_turn_rps = 1.5;
   double turn_gain = 2.0;             // rad/s per rad of heading error
