@@ -67,8 +67,8 @@ struct ExplorationPlanOptions {
   double teammate_margin_m = 1.0;
   // Target choice: path length plus this much per radian the target lies off the heading,
   // for a robot in a team; alone (NavigatorOptions::team_size 1), the solo cost instead.
-  // Measured (docs/PERFORMANCE.md): a lone robot clears more at 0.5 (office 82 % at 2 min,
-  // 71 % at 2); in teams 2 is better by 3-5 points at 2 min (robots keep to their own ways).
+  // Measured (docs/PERFORMANCE.md): a lone robot clears more at 0.5 (the office at 2 min: 82 %
+  // at 0.5, 71 % at 2); in teams 2 is better by 3-5 points at 2 min (each keeps to its way).
   double turn_cost_m_per_rad = 2.0;
   double solo_turn_cost_m_per_rad = 0.5;
   // And this much more for a cell inside the map: an uncleared cell at its edge clears it and
