@@ -57,13 +57,20 @@ target_compile_options(lossy_link_test PRIVATE ${SAVIOUR_WARNINGS})
 target_compile_definitions(lossy_link_test PRIVATE SAVIOUR_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/tests")
 target_link_libraries(lossy_link_test PRIVATE saviour_test_support nlohmann_json::nlohmann_json
                       GTest::gtest GTest::gtest_main)
-add_dependencies(lossy_link_test dds_peer)
+add_executable(hold_ephemeral_ports support/hold_ephemeral_ports_main.cc)
+set_target_properties(hold_ephemeral_ports PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+target_compile_options(hold_ephemeral_ports PRIVATE ${SAVIOUR_WARNINGS})
+add_dependencies(lossy_link_test dds_peer hold_ephemeral_ports)
 add_test(NAME LossyLinkTest.FastDdsWriters COMMAND lossy_link_test --gtest_filter=*/fastdds_to_*)
 add_test(NAME LossyLinkTest.CycloneWriters COMMAND lossy_link_test --gtest_filter=*/cyclonedds_to_*)
 add_test(NAME DeafHostTest.NodesStopWhenEveryIncomingPacketIsDropped
          COMMAND lossy_link_test --gtest_filter=DeafHostTest.*)
 set_tests_properties(LossyLinkTest.FastDdsWriters LossyLinkTest.CycloneWriters PROPERTIES TIMEOUT 300)
 set_tests_properties(DeafHostTest.NodesStopWhenEveryIncomingPacketIsDropped PROPERTIES TIMEOUT 120)
+add_test(NAME BusyHostTest.DdsStartsOnAHighDomainWhileEveryEphemeralPortIsTaken
+         COMMAND lossy_link_test --gtest_filter=BusyHostTest.*)
+set_tests_properties(BusyHostTest.DdsStartsOnAHighDomainWhileEveryEphemeralPortIsTaken
+                     PROPERTIES TIMEOUT 120)
 
 # Every C++ file is clang-formatted (.clang-format, Google base).
 find_program(CLANG_FORMAT clang-format)

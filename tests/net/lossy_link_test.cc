@@ -1,8 +1,9 @@
 // Reliable delivery over a lossy link between two hosts, for every vendor pair: two network
 // namespaces on a virtual switch, 20 % of incoming UDP packets dropped in each by nftables
 // (this kernel has no tc netem), DDS over UDP only (no shared memory, which would bypass the
-// link). Every sample must arrive, in order. And a host that hears nothing must still stop.
-// Needs root (ip netns, nft).
+// link). Every sample must arrive, in order. A host that hears nothing must still stop, and
+// one whose other programs hold every ephemeral port must still start DDS on a domain whose
+// ports lie in that range (scripts/reserve-dds-ports). Needs root (ip netns, nft).
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -21,6 +22,7 @@ using saviour::testing::Subprocess;
 using saviour::testing::VirtualNetwork;
 
 const std::string kPeer = std::string(SAVIOUR_TEST_BIN_DIR) + "/dds_peer";
+const std::string kHoldPorts = std::string(SAVIOUR_TEST_BIN_DIR) + "/hold_ephemeral_ports";
 
 // Hosts "a" and "b" on one switch with `loss_percent` inbound UDP loss each, and a Fast DDS
 // profile per host: UDP on the host's address only.
@@ -129,6 +131,29 @@ TEST(DeafHostTest, NodesStopWhenEveryIncomingPacketIsDropped) {
     EXPECT_EQ(LastJsonLine(sub.out())["received"], 0);
   }
   EXPECT_GT(network.Dropped("deaf"), 0) << "nothing was dropped: the test proved nothing";
+}
+
+// Domain 196's ports (56400-56519) lie in Linux's ephemeral range. The host namespace gets the
+// reservation scripts/test made (VirtualNetwork copies it); without one, the held sockets
+// include 56400 and 56401 and the participants cannot listen there. The range is narrowed to
+// 1000 ports around them so that holding all of it fits the allowed number of open files.
+TEST(BusyHostTest, DdsStartsOnAHighDomainWhileEveryEphemeralPortIsTaken) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
+  VirtualNetwork network(6, {"busy"});
+  ASSERT_TRUE(network.ok()) << network.error();
+  ASSERT_TRUE(network.SetEphemeralPorts("busy", 56000, 56999)) << network.error();
+  for (const std::string vendor : {"fastdds", "cyclonedds"}) {
+    SCOPED_TRACE(vendor);
+    const std::string on_domain = " --dds " + vendor + " --domain 196 --qos events";
+    Subprocess pair(network.In(
+        "busy", {kHoldPorts, "--give-back", "64", "--", "/bin/sh", "-c",
+                 kPeer + " pub --count 20 --rate 20 --wait-subscribers 1 --linger 2" + on_domain +
+                     " >/dev/null & " + kPeer + " sub --expect 20 --timeout 30" + on_domain +
+                     "; status=$?; wait; exit $status"}));
+    EXPECT_EQ(pair.Wait(60s), 0) << pair.err();
+    EXPECT_NE(pair.err().find("holding "), std::string::npos) << "took no ports: proved nothing";
+    EXPECT_EQ(LastJsonLine(pair.out())["received"], 20) << pair.out() << pair.err();
+  }
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdlib>
+#include <fstream>
 #include <stdexcept>
 
 #include "subprocess.h"
@@ -35,7 +36,7 @@ VirtualNetwork::VirtualNetwork(int subnet, std::vector<std::string> hosts)
           Run("ip -n " + ns + " addr add " + Address(hosts_[i]) + "/24 dev eth0") &&
           Run("ip -n " + ns + " link set eth0 up") && Run("ip -n " + ns + " link set lo up") &&
           // DDS discovery is multicast: route it over the LAN.
-          Run("ip -n " + ns + " route add 224.0.0.0/4 dev eth0") &&
+          Run("ip -n " + ns + " route add 224.0.0.0/4 dev eth0") && ReserveDdsPorts(ns) &&
           Run("ip netns exec " + ns + " nft add table inet saviour_test") &&
           Run("ip netns exec " + ns +
               " nft add chain inet saviour_test input '{ type filter hook input priority 0; }'");
@@ -51,6 +52,16 @@ bool VirtualNetwork::Run(const std::string& command) {
   if (std::system((command + " 2>/dev/null").c_str()) == 0) return true;
   if (error_.empty()) error_ = "failed: " + command;
   return false;
+}
+
+bool VirtualNetwork::ReserveDdsPorts(const std::string& ns) {
+  // A namespace starts with no reserved ports; give it the ones scripts/reserve-dds-ports kept
+  // from this namespace's ephemeral range, so no host's own socket takes a DDS port first.
+  std::ifstream in("/proc/sys/net/ipv4/ip_local_reserved_ports");
+  std::string reserved;
+  std::getline(in, reserved);
+  if (reserved.empty()) return true;
+  return Run("ip netns exec " + ns + " sysctl -qw net.ipv4.ip_local_reserved_ports=" + reserved);
 }
 
 int VirtualNetwork::Index(const std::string& host) const {
@@ -100,6 +111,11 @@ bool VirtualNetwork::BlockMulticast(const std::string& host) {
 
 bool VirtualNetwork::Deafen(const std::string& host) {
   return AddRule(host, "meta l4proto udp counter drop");
+}
+
+bool VirtualNetwork::SetEphemeralPorts(const std::string& host, int low, int high) {
+  return Run("ip netns exec " + Namespace(host) + " sysctl -qw net.ipv4.ip_local_port_range='" +
+             std::to_string(low) + " " + std::to_string(high) + "'");
 }
 
 long VirtualNetwork::Dropped(const std::string& host) const {

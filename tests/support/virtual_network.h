@@ -36,6 +36,8 @@ class VirtualNetwork {
   bool BlockMulticast(const std::string& host);
   // Drops every UDP packet `host` receives, its own to itself over loopback included.
   bool Deafen(const std::string& host);
+  // The ports `host`'s kernel hands out to sockets bound to port 0 (ip_local_port_range).
+  bool SetEphemeralPorts(const std::string& host, int low, int high);
   // Packets dropped by the rules above on `host` so far.
   long Dropped(const std::string& host) const;
 
@@ -43,6 +45,7 @@ class VirtualNetwork {
   int Index(const std::string& host) const;
   bool Run(const std::string& command);
   bool AddRule(const std::string& host, const std::string& rule);
+  bool ReserveDdsPorts(const std::string& ns);
 
   std::string tag_;
   int subnet_;

@@ -72,9 +72,10 @@ class Domains {
     } else if (domain < 0) {
       return Status::Error(
           Error("Cyclone DDS could not create domain " + std::to_string(domain_id) +
-                    " from its configuration" +
-                    (user_config != nullptr ? std::string(" (CYCLONEDDS_URI=") + user_config + ")"
-                                            : std::string()),
+                    " (a port in use or a bad configuration; Cyclone's log line says which" +
+                    (user_config != nullptr ? std::string("; CYCLONEDDS_URI=") + user_config
+                                            : std::string()) +
+                    ")",
                 domain));
     }
     domains_[domain_id] = {domain, 1};
