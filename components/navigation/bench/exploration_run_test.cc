@@ -90,6 +90,26 @@ TEST(ExplorationRunTest, FieldEscapesAUTrapToTheGoal) {
   }
 }
 
+// The office's twin corridors, a scenario of issue 13: four robots exploring it for ten
+// minutes (seed 3, command latency as in real processes) take robot2 where the scan agrees
+// for 57 % with a place 0.9 m off, 100 m of path back. Accepting that closure moved it 3 m
+// (docs/PERFORMANCE.md, "A far closure needs more of the scan to agree"); with the bar
+// rising with the correction every robot stays within half a metre of the truth.
+TEST(ExplorationRunTest, FourRobotsInTheOfficeCloseNoLoopAtATwinPlace) {
+  auto world = simulator::LoadWorldFile(std::string(SAVIOUR_SOURCE_DIR) +
+                                        "/launch_configs/worlds/office.yaml");
+  ASSERT_TRUE(world.ok()) << world.status().message();
+  ExplorationOptions options = Short(Explorer::kField, PoseSource::kSlam, 4, 600);
+  options.seed = 3;
+  options.command_latency_s = 0.1;
+  auto result = RunExploration(world.value(), options);
+  ASSERT_TRUE(result.ok()) << result.status().message();
+  EXPECT_LT(result.value().max_pose_error_m, 0.5);
+  EXPECT_EQ(result.value().collisions, 0);
+  std::printf("office, 4 robots, 10 min: largest SLAM error %.2f m\n",
+              result.value().max_pose_error_m);
+}
+
 class ExplorersTest : public ::testing::TestWithParam<std::tuple<Explorer, PoseSource>> {};
 
 // Two robots in the test room for two simulated minutes: most of it seen, nothing hit.
