@@ -68,9 +68,11 @@ add_test(NAME DeafHostTest.NodesStopWhenEveryIncomingPacketIsDropped
 set_tests_properties(LossyLinkTest.FastDdsWriters LossyLinkTest.CycloneWriters PROPERTIES TIMEOUT 300)
 set_tests_properties(DeafHostTest.NodesStopWhenEveryIncomingPacketIsDropped PROPERTIES TIMEOUT 120)
 add_test(NAME BusyHostTest.DdsStartsOnAHighDomainWhileEveryEphemeralPortIsTaken
-         COMMAND lossy_link_test --gtest_filter=BusyHostTest.*)
+         COMMAND lossy_link_test --gtest_filter=BusyHostTest.DdsStarts*)
+add_test(NAME BusyHostTest.AParticipantShutOutOfItsPortsSaysWhy
+         COMMAND lossy_link_test --gtest_filter=BusyHostTest.AParticipantShutOut*)
 set_tests_properties(BusyHostTest.DdsStartsOnAHighDomainWhileEveryEphemeralPortIsTaken
-                     PROPERTIES TIMEOUT 120)
+                     BusyHostTest.AParticipantShutOutOfItsPortsSaysWhy PROPERTIES TIMEOUT 120)
 
 # Every C++ file is clang-formatted (.clang-format, Google base).
 find_program(CLANG_FORMAT clang-format)

@@ -20,6 +20,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/builtin_qos.cc
 saviour_library(saviour_dds
   SRCS
     src/backend_registry.cc
+    src/domain_ports.cc
     src/executor.cc
     src/fake_backend.cc
     src/log.cc
@@ -56,6 +57,7 @@ saviour_library(saviour_dds_registry
 
 saviour_test(dds_unit_test
   SRCS
+    src/domain_ports_test.cc
     src/message_conversions_test.cc
     src/names_test.cc
     src/qos_test.cc

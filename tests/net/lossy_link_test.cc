@@ -153,6 +153,27 @@ TEST(BusyHostTest, DdsStartsOnAHighDomainWhileEveryEphemeralPortIsTaken) {
     EXPECT_EQ(pair.Wait(60s), 0) << pair.err();
     EXPECT_NE(pair.err().find("holding "), std::string::npos) << "took no ports: proved nothing";
     EXPECT_EQ(LastJsonLine(pair.out())["received"], 20) << pair.out() << pair.err();
+    EXPECT_EQ(pair.err().find("held by"), std::string::npos) << pair.err();
+  }
+}
+
+// The same host without the reservation: the held sockets include domain 196's multicast
+// ports, and each vendor's participant must say so (Cyclone fails to start, Fast DDS starts
+// deaf) rather than wait in silence.
+TEST(BusyHostTest, AParticipantShutOutOfItsPortsSaysWhy) {
+  if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
+  VirtualNetwork network(7, {"busy"});
+  ASSERT_TRUE(network.ok()) << network.error();
+  ASSERT_TRUE(network.SetEphemeralPorts("busy", 56000, 56999)) << network.error();
+  for (const std::string vendor : {"fastdds", "cyclonedds"}) {
+    SCOPED_TRACE(vendor);
+    Subprocess sub(network.In("busy", {"/bin/sh", "-c",
+                                       "sysctl -qw net.ipv4.ip_local_reserved_ports= && exec " +
+                                           kHoldPorts + " --give-back 64 -- " + kPeer +
+                                           " sub --timeout 1 --domain 196 --dds " + vendor}));
+    sub.Wait(60s);
+    EXPECT_NE(sub.err().find("UDP ports 56400 and 56401 of domain 196 are held"), std::string::npos)
+        << sub.err();
   }
 }
 

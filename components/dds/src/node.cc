@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "rosgraph_msgs/msg/Clock.h"
+#include "saviour/dds/domain_ports.h"
 #include "saviour/dds/generated_types.h"
 #include "saviour/dds/names.h"
 #include "saviour/security/keystore.h"
@@ -179,7 +180,14 @@ Status Node::Init() {
     return Status::Error("the fake backend has no DDS Security; unset the keystore (enclave " +
                          security_enclave_ + ") or use fastdds or cyclonedds");
   }
+  // Before the vendor binds its own sockets there, which share the ports.
+  const std::string taken_ports =
+      backend_->name() == "fake" ? std::string() : DescribeTakenDomainPorts(options_.domain_id);
   auto participant = backend_->CreateParticipant(participant_options);
+  if (!participant.ok() && !taken_ports.empty()) {
+    return Status::Error(participant.status().message() + "; " + taken_ports);
+  }
+  if (!taken_ports.empty()) logger_.Warn("{}", taken_ports);
   if (!participant.ok()) {
     if (security_enclave_.empty()) return participant.status();
     // The vendor's own log says what its plugins refused, in its words; say it in ours.
