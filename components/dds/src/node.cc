@@ -184,21 +184,21 @@ Status Node::Init() {
   const std::string taken_ports =
       backend_->name() == "fake" ? std::string() : DescribeTakenDomainPorts(options_.domain_id);
   auto participant = backend_->CreateParticipant(participant_options);
-  if (!participant.ok() && !taken_ports.empty()) {
-    return Status::Error(participant.status().message() + "; " + taken_ports);
+  if (!participant.ok()) {
+    std::string failure = participant.status().message();
+    if (!security_enclave_.empty()) {
+      // The vendor's own log says what its plugins refused, in its words; say it in ours.
+      const Status diagnosis = security::DiagnoseEnclave(security_keystore_, security_enclave_,
+                                                         static_cast<int64_t>(std::time(nullptr)));
+      failure += "; DDS Security refused enclave " + security_enclave_ + ": " +
+                 (diagnosis.ok() ? "the keystore " + security_keystore_ +
+                                       " checks out, so see the vendor's log above"
+                                 : diagnosis.message());
+    }
+    if (!taken_ports.empty()) failure += "; " + taken_ports;
+    return Status::Error(failure);
   }
   if (!taken_ports.empty()) logger_.Warn("{}", taken_ports);
-  if (!participant.ok()) {
-    if (security_enclave_.empty()) return participant.status();
-    // The vendor's own log says what its plugins refused, in its words; say it in ours.
-    const Status diagnosis = security::DiagnoseEnclave(security_keystore_, security_enclave_,
-                                                       static_cast<int64_t>(std::time(nullptr)));
-    return Status::Error(participant.status().message() + "; DDS Security refused enclave " +
-                         security_enclave_ + ": " +
-                         (diagnosis.ok() ? "the keystore " + security_keystore_ +
-                                               " checks out, so see the vendor's log above"
-                                         : diagnosis.message()));
-  }
   if (!security_enclave_.empty()) {
     logger_.Debug("DDS Security on: enclave {} of keystore {}", security_enclave_,
                   security_keystore_);
