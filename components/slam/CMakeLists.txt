@@ -47,6 +47,7 @@ saviour_test(slam_test
     src/segment_map_test.cc
     src/segment_slam_test.cc
     src/slam_option_names_test.cc
+    src/timing_stats_test.cc
     src/translation_estimator_test.cc
   DEPS saviour_slam)
 if(TARGET slam_test)

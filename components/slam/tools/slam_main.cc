@@ -59,6 +59,18 @@ bool ReadScans(const std::string& path, std::vector<CarmenScan>* scans, CarmenRe
   return true;
 }
 
+// Wall time per scan, as measured and with the loop closure amortised (AmortisedTotals).
+void PrintTimePerScan(const std::vector<StageTimings>& timings) {
+  std::vector<double> totals;
+  for (const StageTimings& t : timings) totals.push_back(t.total_ms);
+  const std::vector<double> amortised = AmortisedTotals(timings);
+  std::printf(
+      "time_per_scan_median_ms %.4f\ntime_per_scan_p99_ms %.4f\n"
+      "time_per_scan_amortised_median_ms %.4f\ntime_per_scan_amortised_p99_ms %.4f\n",
+      Quantile(totals, 0.5), Quantile(totals, 0.99), Quantile(amortised, 0.5),
+      Quantile(amortised, 0.99));
+}
+
 int Run(const std::string& carmen_path, const std::string& out_path, bool timing, bool loop_closure,
         bool online_poses, const std::vector<std::string>& overrides) {
   std::vector<CarmenScan> scans;
@@ -122,10 +134,7 @@ int Run(const std::string& carmen_path, const std::string& out_path, bool timing
   std::printf("\npath_m_by_quarter");
   for (double m : growth_path_m) std::printf(" %.1f", m);
   std::printf("\n");
-  std::vector<double> totals;
-  for (const StageTimings& t : slam.timings()) totals.push_back(t.total_ms);
-  std::printf("time_per_scan_median_ms %.4f\ntime_per_scan_p99_ms %.4f\n", Quantile(totals, 0.5),
-              Quantile(totals, 0.99));
+  PrintTimePerScan(slam.timings());
   if (timing) std::printf("%s", FormatTimingTable(slam.timings()).c_str());
   return 0;
 }
@@ -226,10 +235,7 @@ int RunNode(const std::string& robot, const std::vector<double>& initial_pose, i
       [&] { return node.value()->counters().scans_received > 0; });
   node.value()->PublishSegmentMap();
   std::printf("%s", node.value()->Summary().c_str());
-  std::vector<double> totals;
-  for (const StageTimings& t : node.value()->slam().timings()) totals.push_back(t.total_ms);
-  std::printf("time_per_scan_median_ms %.4f\ntime_per_scan_p99_ms %.4f\n", Quantile(totals, 0.5),
-              Quantile(totals, 0.99));
+  PrintTimePerScan(node.value()->slam().timings());
   return went_on ? 0 : saviour::dds::kExitStalled;
 }
 

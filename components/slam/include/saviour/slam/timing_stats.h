@@ -12,7 +12,13 @@ namespace saviour::slam {
 // Returns the q-quantile (0..1, nearest rank) of `values`; 0 if empty.
 double Quantile(std::vector<double> values, double q);
 
-// A table "stage median_ms p99_ms max_ms" over `timings`, one line per stage.
+// Each scan's total with the loop closure amortised: its own time without the loop closure
+// stage plus that stage's mean over all scans (closures are searched every few keyframes and
+// the graph optimised every few dozen, so their cost falls on few scans).
+std::vector<double> AmortisedTotals(const std::vector<StageTimings>& timings);
+
+// A table "stage median_ms p99_ms max_ms" over `timings`, one line per stage and one for
+// AmortisedTotals.
 std::string FormatTimingTable(const std::vector<StageTimings>& timings);
 
 }  // namespace saviour::slam
