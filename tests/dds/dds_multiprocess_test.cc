@@ -11,11 +11,13 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "json_lines.h"
 #include "subprocess.h"
 
 namespace {
 
 using namespace std::chrono_literals;
+using saviour::testing::LastJsonLine;
 using saviour::testing::RunProcess;
 using saviour::testing::Subprocess;
 
@@ -42,12 +44,6 @@ std::vector<std::string> Sub(std::initializer_list<std::string> list, int domain
   std::vector<std::string> args(list);
   args.insert(args.end(), {"--dds", kSubDds, "--domain", Domain(domain)});
   return args;
-}
-
-nlohmann::json LastJsonLine(const std::string& out) {
-  const size_t start = out.rfind("\n{");
-  const std::string line = out.substr(start == std::string::npos ? out.find('{') : start + 1);
-  return nlohmann::json::parse(line.substr(0, line.find('\n')));
 }
 
 TEST(DdsMultiprocessTest, KeyedInstancesPerRobotArriveInOrder) {

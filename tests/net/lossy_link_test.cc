@@ -12,12 +12,14 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "json_lines.h"
 #include "subprocess.h"
 #include "virtual_network.h"
 
 namespace {
 
 using namespace std::chrono_literals;
+using saviour::testing::LastJsonLine;
 using saviour::testing::Subprocess;
 using saviour::testing::VirtualNetwork;
 
@@ -72,12 +74,6 @@ class LossyLink {
   VirtualNetwork network_;
   bool ok_ = false;
 };
-
-nlohmann::json LastJsonLine(const std::string& out) {
-  const size_t start = out.rfind("\n{");
-  const std::string line = out.substr(start == std::string::npos ? out.find('{') : start + 1);
-  return nlohmann::json::parse(line.substr(0, line.find('\n')));
-}
 
 class LossyLinkTest : public ::testing::TestWithParam<std::tuple<std::string, std::string, int>> {};
 

@@ -11,12 +11,14 @@
 #include <sstream>
 #include <thread>
 
+#include "json_lines.h"
 #include "subprocess.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+using saviour::testing::LastJsonLine;
 using saviour::testing::RunProcess;
 using saviour::testing::Subprocess;
 
@@ -29,14 +31,6 @@ std::string Read(const std::string& path) {
   std::stringstream text;
   text << in.rdbuf();
   return text.str();
-}
-
-nlohmann::json LastJsonLine(const std::string& out) {
-  const size_t start = out.rfind("\n{");
-  const size_t at = start == std::string::npos ? out.find('{') : start + 1;
-  if (at == std::string::npos) return nlohmann::json::object();
-  const std::string line = out.substr(at);
-  return nlohmann::json::parse(line.substr(0, line.find('\n')));
 }
 
 // Keystores shared by the suite: the team's, a copy with one tampered enclave, and a rogue one

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "json_lines.h"
 #include "subprocess.h"
 #include "virtual_network.h"
 
@@ -27,6 +28,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
+using saviour::testing::LastJsonLine;
 using saviour::testing::RunProcess;
 using saviour::testing::Subprocess;
 using saviour::testing::VirtualNetwork;
@@ -94,14 +96,6 @@ class Capture {
   std::string bytes_;
   int frames_ = 0;
 };
-
-nlohmann::json LastJsonLine(const std::string& out) {
-  const size_t start = out.rfind("\n{");
-  const size_t at = start == std::string::npos ? out.find('{') : start + 1;
-  if (at == std::string::npos) return nlohmann::json::object();
-  const std::string line = out.substr(at);
-  return nlohmann::json::parse(line.substr(0, line.find('\n')));
-}
 
 class SecurityWireTest : public ::testing::TestWithParam<std::tuple<std::string, bool, int>> {
  protected:
