@@ -10,6 +10,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "json_lines.h"
@@ -129,23 +130,37 @@ TEST(DeafHostTest, NodesStopWhenEveryIncomingPacketIsDropped) {
   EXPECT_GT(network.Dropped("deaf"), 0) << "nothing was dropped: the test proved nothing";
 }
 
-// Domain 196's ports (56400-56519) lie in Linux's ephemeral range. The host namespace gets the
-// reservation scripts/test made (VirtualNetwork copies it); without one, the held sockets
-// include 56400 and 56401 and the participants cannot listen there. The range is narrowed to
-// 1000 ports around them so that holding all of it fits the allowed number of open files.
-TEST(BusyHostTest, DdsStartsOnAHighDomainWhileEveryEphemeralPortIsTaken) {
-  if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
-  VirtualNetwork network(6, {"busy"});
-  ASSERT_TRUE(network.ok()) << network.error();
-  ASSERT_TRUE(network.SetEphemeralPorts("busy", 56000, 56999)) << network.error();
+// Host "busy" on a network of its own, whose kernel hands out only the 1000 ports 56000-56999,
+// round domain 196's (56400-56519: in Linux's ephemeral range), so that holding all of them
+// fits the allowed number of open files. The host keeps the reservation scripts/test made
+// (VirtualNetwork copies it) unless a test releases it.
+class BusyHostTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
+  }
+  void StartHost(int subnet) {
+    network_ = std::make_unique<VirtualNetwork>(subnet, std::vector<std::string>{"busy"});
+    ASSERT_TRUE(network_->ok()) << network_->error();
+    ASSERT_TRUE(network_->SetEphemeralPorts("busy", 56000, 56999)) << network_->error();
+  }
+  // `shell` runs on the host after hold_ephemeral_ports took every port it can get but 64.
+  std::vector<std::string> WhileEveryPortIsHeld(const std::string& shell) const {
+    return network_->In("busy", {kHoldPorts, "--give-back", "64", "--", "/bin/sh", "-c", shell});
+  }
+  std::unique_ptr<VirtualNetwork> network_;
+};
+
+// With the reservation the held sockets leave domain 196's ports alone: both vendors deliver.
+TEST_F(BusyHostTest, DdsStartsOnAHighDomainWhileEveryEphemeralPortIsTaken) {
+  ASSERT_NO_FATAL_FAILURE(StartHost(6));
   for (const std::string vendor : {"fastdds", "cyclonedds"}) {
     SCOPED_TRACE(vendor);
     const std::string on_domain = " --dds " + vendor + " --domain 196 --qos events";
-    Subprocess pair(network.In(
-        "busy", {kHoldPorts, "--give-back", "64", "--", "/bin/sh", "-c",
-                 kPeer + " pub --count 20 --rate 20 --wait-subscribers 1 --linger 2" + on_domain +
-                     " >/dev/null & " + kPeer + " sub --expect 20 --timeout 30" + on_domain +
-                     "; status=$?; wait; exit $status"}));
+    Subprocess pair(WhileEveryPortIsHeld(
+        kPeer + " pub --count 20 --rate 20 --wait-subscribers 1 --linger 2" + on_domain +
+        " >/dev/null & " + kPeer + " sub --expect 20 --timeout 30" + on_domain +
+        "; status=$?; wait; exit $status"));
     EXPECT_EQ(pair.Wait(60s), 0) << pair.err();
     EXPECT_NE(pair.err().find("holding "), std::string::npos) << "took no ports: proved nothing";
     EXPECT_EQ(LastJsonLine(pair.out())["received"], 20) << pair.out() << pair.err();
@@ -153,20 +168,15 @@ TEST(BusyHostTest, DdsStartsOnAHighDomainWhileEveryEphemeralPortIsTaken) {
   }
 }
 
-// The same host without the reservation: the held sockets include domain 196's multicast
-// ports, and each vendor's participant must say so (Cyclone fails to start, Fast DDS starts
-// deaf) rather than wait in silence.
-TEST(BusyHostTest, AParticipantShutOutOfItsPortsSaysWhy) {
-  if (geteuid() != 0) GTEST_SKIP() << "needs root for ip netns";
-  VirtualNetwork network(7, {"busy"});
-  ASSERT_TRUE(network.ok()) << network.error();
-  ASSERT_TRUE(network.SetEphemeralPorts("busy", 56000, 56999)) << network.error();
+// Without it the held sockets include domain 196's multicast ports, and each vendor's
+// participant must say so (Cyclone fails to start, Fast DDS starts deaf) rather than wait in
+// silence.
+TEST_F(BusyHostTest, AParticipantShutOutOfItsPortsSaysWhy) {
+  ASSERT_NO_FATAL_FAILURE(StartHost(7));
+  ASSERT_TRUE(network_->ReleaseReservedPorts("busy")) << network_->error();
   for (const std::string vendor : {"fastdds", "cyclonedds"}) {
     SCOPED_TRACE(vendor);
-    Subprocess sub(network.In("busy", {"/bin/sh", "-c",
-                                       "sysctl -qw net.ipv4.ip_local_reserved_ports= && exec " +
-                                           kHoldPorts + " --give-back 64 -- " + kPeer +
-                                           " sub --timeout 1 --domain 196 --dds " + vendor}));
+    Subprocess sub(WhileEveryPortIsHeld(kPeer + " sub --timeout 1 --domain 196 --dds " + vendor));
     sub.Wait(60s);
     EXPECT_NE(sub.err().find("UDP ports 56400 and 56401 of domain 196 are held"), std::string::npos)
         << sub.err();

@@ -118,6 +118,10 @@ bool VirtualNetwork::SetEphemeralPorts(const std::string& host, int low, int hig
              std::to_string(low) + " " + std::to_string(high) + "'");
 }
 
+bool VirtualNetwork::ReleaseReservedPorts(const std::string& host) {
+  return Run("ip netns exec " + Namespace(host) + " sysctl -qw net.ipv4.ip_local_reserved_ports=");
+}
+
 long VirtualNetwork::Dropped(const std::string& host) const {
   Subprocess list({"/usr/sbin/ip", "netns", "exec", Namespace(host), "/usr/sbin/nft", "list",
                    "table", "inet", "saviour_test"});

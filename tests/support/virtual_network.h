@@ -38,6 +38,8 @@ class VirtualNetwork {
   bool Deafen(const std::string& host);
   // The ports `host`'s kernel hands out to sockets bound to port 0 (ip_local_port_range).
   bool SetEphemeralPorts(const std::string& host, int low, int high);
+  // Lets `host`'s kernel hand out any of them, DDS's too (no ip_local_reserved_ports).
+  bool ReleaseReservedPorts(const std::string& host);
   // Packets dropped by the rules above on `host` so far.
   long Dropped(const std::string& host) const;
 
