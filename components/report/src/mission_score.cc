@@ -6,6 +6,7 @@
 #include <set>
 
 #include "saviour/simulator/explorable_area.h"
+#include "saviour/simulator/segment_index.h"
 
 namespace saviour::report {
 namespace {
@@ -57,7 +58,104 @@ RobotScore ScoreRobot(const std::string& id, const RobotRecord& robot, int64_t m
   return score;
 }
 
+const char* PostureName(simulator::Posture posture) {
+  switch (posture) {
+    case simulator::Posture::kLying:
+      return "lying";
+    case simulator::Posture::kSitting:
+      return "sitting";
+    case simulator::Posture::kStanding:
+      return "standing";
+  }
+  return "";
+}
+
+// Whether the lens at `lens` (looking along `yaw_rad`) sees `victim` whole, within reach.
+// Walls and closed doors hide any victim; obstacles (0.75 m, just under the lens) a lying one.
+// Debris (0.45 m) hides none: the lens, 0.8 m up, looks over it.
+bool InView(const Vec2& lens, double yaw_rad, const simulator::Victim& victim,
+            const simulator::SegmentIndex& index, const ScoreOptions& options,
+            std::vector<simulator::SegmentIndex::RayHit>* hits) {
+  const Vec2 to_victim = victim.position - lens;
+  const double distance = to_victim.norm();
+  if (distance > options.detector_reach_m || distance <= options.victim_half_width_m) {
+    return false;
+  }
+  const double bearing =
+      std::remainder(std::atan2(to_victim.y(), to_victim.x()) - yaw_rad, 2 * M_PI);
+  if (std::abs(bearing) + std::atan(options.victim_half_width_m / distance) >
+      options.camera_fov_rad / 2) {
+    return false;
+  }
+  index.RayHits(lens, to_victim / distance, distance - options.victim_half_width_m, hits);
+  const bool lying = victim.posture == simulator::Posture::kLying;
+  for (const simulator::SegmentIndex::RayHit& hit : *hits) {
+    const simulator::SurfaceKind kind = index.segments()[hit.segment].kind;
+    if (kind == simulator::SurfaceKind::kWall || kind == simulator::SurfaceKind::kDoor ||
+        (lying && kind == simulator::SurfaceKind::kObstacle)) {
+      return false;
+    }
+  }
+  return true;
+}
+
+std::vector<VictimSighting> Sightings(const MissionRecord& record, const simulator::World& world,
+                                      const std::set<std::string>& found,
+                                      const ScoreOptions& options) {
+  const simulator::SegmentIndex index(world.segments, 1.0, world.wall_thickness_m);
+  std::vector<VictimSighting> sightings;
+  std::vector<simulator::SegmentIndex::RayHit> hits;
+  int64_t start_ns = std::numeric_limits<int64_t>::max();
+  for (const auto& [id, robot] : record.robots) {
+    if (!robot.truth.empty()) start_ns = std::min(start_ns, robot.truth.front().stamp_ns);
+  }
+  const double max_gap_s = options.max_interpolation_gap_s;
+  for (const simulator::Victim& victim : world.victims) {
+    VictimSighting sighting;
+    sighting.true_id = victim.id;
+    sighting.posture = PostureName(victim.posture);
+    sighting.found = found.count(victim.id) > 0;
+    const Vec2 facing(std::cos(victim.yaw_rad), std::sin(victim.yaw_rad));
+    for (const auto& [id, robot] : record.robots) {
+      for (size_t i = 0; i + 1 < robot.truth.size(); ++i) {
+        const TimedPose& pose = robot.truth[i];
+        const Vec2 heading(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
+        const Vec2 lens = pose.position + options.camera_mount_forward_m * heading;
+        if (!InView(lens, pose.yaw_rad, victim, index, options, &hits)) continue;
+        // Each sample stands for the time to the next one, up to the interpolation gap.
+        const double dt = std::min(
+            static_cast<double>(robot.truth[i + 1].stamp_ns - pose.stamp_ns) * 1e-9, max_gap_s);
+        const double time_s = static_cast<double>(pose.stamp_ns - start_ns) * 1e-9;
+        const double distance = (victim.position - lens).norm();
+        sighting.in_view_s += dt;
+        if (victim.posture != simulator::Posture::kLying &&
+            facing.dot(lens - victim.position) > 0) {
+          sighting.facing_view_s += dt;
+        }
+        if (sighting.first_in_view_s < 0 || time_s < sighting.first_in_view_s) {
+          sighting.first_in_view_s = time_s;
+          sighting.first_seen_by = id;
+        }
+        if (sighting.nearest_view_m == 0 || distance < sighting.nearest_view_m) {
+          sighting.nearest_view_m = distance;
+        }
+      }
+    }
+    sightings.push_back(sighting);
+  }
+  return sightings;
+}
+
 }  // namespace
+
+std::vector<TrueVictim> TrueVictims(const MissionRecord& record, const simulator::World& world) {
+  if (!record.true_victims.empty()) return record.true_victims;
+  std::vector<TrueVictim> truth;
+  for (const simulator::Victim& victim : world.victims) {
+    truth.push_back({victim.id, Vec2(victim.position.x(), victim.position.y())});
+  }
+  return truth;
+}
 
 MissionScore ScoreMission(const MissionRecord& record, const simulator::World& world,
                           const ScoreOptions& options) {
@@ -69,13 +167,7 @@ MissionScore ScoreMission(const MissionRecord& record, const simulator::World& w
     score.collisions += robot.collisions;
   }
 
-  // Victims: the recording's true victims if it has them, else the world file's.
-  std::vector<TrueVictim> truth = record.true_victims;
-  if (truth.empty()) {
-    for (const simulator::Victim& victim : world.victims) {
-      truth.push_back({victim.id, Vec2(victim.position.x(), victim.position.y())});
-    }
-  }
+  const std::vector<TrueVictim> truth = TrueVictims(record, world);
   score.victims_total = static_cast<int>(truth.size());
   std::vector<const ReportedVictim*> reports;
   for (const ReportedVictim& report : record.victims) reports.push_back(&report);
@@ -108,6 +200,8 @@ MissionScore ScoreMission(const MissionRecord& record, const simulator::World& w
     score.victims.push_back(victim);
   }
   score.victims_found = static_cast<int>(found.size());
+  score.sightings = Sightings(record, world, found, options);
+  score.sighting_reach_m = options.detector_reach_m;
 
   score.explorable_m2 =
       simulator::ExplorableArea(world, options.coverage_cell_m, options.laser_range_m);
@@ -149,6 +243,17 @@ nlohmann::json ToJson(const MissionScore& score) {
                        {"true_positive", v.true_positive},
                        {"duplicate", v.duplicate}});
   }
+  nlohmann::json sightings = nlohmann::json::array();
+  for (const VictimSighting& v : score.sightings) {
+    sightings.push_back({{"true_id", v.true_id},
+                         {"posture", v.posture},
+                         {"found", v.found},
+                         {"in_view_s", v.in_view_s},
+                         {"facing_view_s", v.facing_view_s},
+                         {"first_in_view_s", v.first_in_view_s},
+                         {"first_seen_by", v.first_seen_by},
+                         {"nearest_view_m", v.nearest_view_m}});
+  }
   nlohmann::json explored = nlohmann::json::array();
   for (const auto& [time_s, fraction] : score.explored_fraction_over_time) {
     explored.push_back({time_s, fraction});
@@ -161,7 +266,8 @@ nlohmann::json ToJson(const MissionScore& score) {
             {"found", score.victims_found},
             {"true_positives", score.true_positives},
             {"false_positives", score.false_positives},
-            {"reports", victims}}},
+            {"reports", victims},
+            {"sightings", sightings}}},
           {"explored",
            {{"explorable_m2", score.explorable_m2},
             {"explored_m2", score.explored_m2},

@@ -99,6 +99,66 @@ TEST(MissionScoreTest, WithoutRecordedTruthTheWorldsVictimsCount) {
   EXPECT_EQ(score.victims[0].nearest_true_id, "v1");
 }
 
+// A 10 x 4 m corridor split by a wall at x = 5 (a door gap at its top), a victim on each side.
+simulator::World WalledCorridor() {
+  auto world = simulator::ParseWorld(
+      "name: corridor\nrobots:\n  - {id: robot1, pose: [1, 1, 0]}\n"
+      "walls:\n  - {polyline: [[0, 0], [10, 0], [10, 4], [0, 4]], closed: true}\n"
+      "  - {polyline: [[5, 0], [5, 3]]}\n"
+      "victims:\n  - {id: near, position: [3.5, 1], posture: sitting, yaw_rad: 3.14}\n"
+      "  - {id: behind_the_wall, position: [6.5, 1], posture: lying}\n",
+      "corridor.yaml");
+  EXPECT_TRUE(world.ok()) << world.status().message();
+  return world.value();
+}
+
+TEST(MissionScoreTest, AVictimIsInViewWithinReachBeforeTheLensAndNotBehindAWall) {
+  MissionRecord record;
+  RobotRecord robot;
+  // 10 s at x = 0.5 facing +x (lens at 0.7: "near" 2.8 m ahead, "behind_the_wall" 5.8 m, past
+  // the wall), then 10 s at x = 1.5 facing -x (both behind the lens).
+  for (int i = 0; i < 200; ++i) {
+    const bool back = i >= 100;
+    robot.truth.push_back({i * kSecond / 10, Vec2(back ? 1.5 : 0.5, 1.0), back ? M_PI : 0.0});
+  }
+  record.robots["robot1"] = robot;
+  record.victims = {{"robot1/1", "robot1", 3 * kSecond, Vec2(3.4, 1.1)}};
+  ScoreOptions options;
+  options.detector_reach_m = 6.0;
+  const MissionScore score = ScoreMission(record, WalledCorridor(), options);
+  ASSERT_EQ(score.sightings.size(), 2u);
+  const VictimSighting& near = score.sightings[0];
+  EXPECT_EQ(near.true_id, "near");
+  EXPECT_EQ(near.posture, "sitting");
+  EXPECT_TRUE(near.found);
+  EXPECT_NEAR(near.in_view_s, 10.0, 0.15);      // the samples facing +x
+  EXPECT_NEAR(near.facing_view_s, 10.0, 0.15);  // it faces -x, towards the lens
+  EXPECT_DOUBLE_EQ(near.first_in_view_s, 0.0);
+  EXPECT_EQ(near.first_seen_by, "robot1");
+  EXPECT_NEAR(near.nearest_view_m, 2.8, 1e-9);
+  const VictimSighting& hidden = score.sightings[1];
+  EXPECT_FALSE(hidden.found);
+  EXPECT_EQ(hidden.in_view_s, 0.0);
+  EXPECT_EQ(hidden.first_in_view_s, -1.0);
+
+  // Out of reach: nothing is in view.
+  options.detector_reach_m = 2.5;
+  EXPECT_EQ(ScoreMission(record, WalledCorridor(), options).sightings[0].in_view_s, 0.0);
+}
+
+TEST(MissionScoreTest, AVictimAtTheImagesSideIsNotInView) {
+  MissionRecord record;
+  RobotRecord robot;
+  // The lens at (1.2, 1) facing +x; "near" at (3.5, 1) is 2.3 m ahead. Turned 25 degrees away,
+  // its centre is inside the 30-degree half field of view but its near side is cut.
+  for (int i = 0; i < 10; ++i) {
+    robot.truth.push_back({i * kSecond / 10, Vec2(1.0, 1.0), 25.0 * M_PI / 180});
+  }
+  record.robots["robot1"] = robot;
+  const MissionScore score = ScoreMission(record, WalledCorridor());
+  EXPECT_EQ(score.sightings[0].in_view_s, 0.0);
+}
+
 TEST(MissionScoreTest, ExploredFractionIsOfTheExplorableArea) {
   MissionRecord record;
   record.robots["robot1"] = StraightDrive();

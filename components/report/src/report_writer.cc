@@ -147,12 +147,7 @@ std::string RenderMapSvg(const simulator::World& world, const MissionRecord& rec
   for (const auto& [id, robot] : record.robots) {
     truth.Path(out, robot.truth, colours.at(id), "");
   }
-  std::vector<TrueVictim> victims = record.true_victims;
-  if (victims.empty()) {
-    for (const simulator::Victim& v : world.victims) {
-      victims.push_back({v.id, Vec2(v.position.x(), v.position.y())});
-    }
-  }
+  const std::vector<TrueVictim> victims = TrueVictims(record, world);
   for (const TrueVictim& v : victims) {
     truth.Circle(out, v.position, world.victim_scoring_radius_m * scale, kVictimColour, "none");
     truth.Label(out, v.position, v.id);
@@ -268,9 +263,13 @@ std::string SummaryText(const ReportInputs& inputs) {
   const MissionScore& score = *inputs.score;
   std::ostringstream out;
   out << "victims: " << score.victims_found << " of " << score.victims_total << " found, "
-      << score.false_positives << " false; explored " << Number(score.explored_m2, 1) << " of "
-      << Number(score.explorable_m2, 1) << " m² (" << Percent(score.explored_fraction) << ") in "
-      << Number(score.duration_s, 0) << " s; collisions " << score.collisions << "; SLAM ATE";
+      << score.false_positives << " false";
+  const auto seen = std::count_if(score.sightings.begin(), score.sightings.end(),
+                                  [](const VictimSighting& v) { return v.in_view_s > 0; });
+  if (!score.sightings.empty()) out << " (" << seen << " in a camera's view)";
+  out << "; explored " << Number(score.explored_m2, 1) << " of " << Number(score.explorable_m2, 1)
+      << " m² (" << Percent(score.explored_fraction) << ") in " << Number(score.duration_s, 0)
+      << " s; collisions " << score.collisions << "; SLAM ATE";
   for (const RobotScore& r : score.robots)
     out << " " << r.id << " " << Number(r.ate_rmse_m) << " m";
   for (const TopicFlow& flow : inputs.record->flows) {
@@ -356,6 +355,24 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
       html << "<a href=\"" << photo << "\"><img class=\"photo\" src=\"" << photo << "\"></a>";
     }
     html << "</td></tr>\n";
+  }
+  html << "</table>\n";
+  html << "<p>Every true victim, and when it was before a robot's camera: within "
+       << Number(score.sighting_reach_m, 1)
+       << " m of the lens (the detector's reach), whole in the image, no wall between (nor "
+       << "rubble, for a lying victim); time summed over the robots. A victim seen and not "
+       << "found is the detector's miss; one never seen, the exploration's.</p>\n"
+       << "<table><tr><th>victim</th><th>posture</th><th>found</th><th>in view (s)</th>"
+       << "<th>of that, facing the camera (s)</th><th>first in view (s)</th><th>by</th>"
+       << "<th>nearest (m)</th></tr>\n";
+  for (const VictimSighting& v : score.sightings) {
+    const bool seen = v.in_view_s > 0;
+    html << "<tr><td>" << dds::EscapeXml(v.true_id) << "</td><td>" << v.posture << "</td><td>"
+         << (v.found ? "yes" : "no") << "</td><td>" << Number(v.in_view_s, 1) << "</td><td>"
+         << (v.posture == "lying" ? "-" : Number(v.facing_view_s, 1)) << "</td><td>"
+         << (seen ? Number(v.first_in_view_s, 1) : "-") << "</td><td>"
+         << dds::EscapeXml(v.first_seen_by) << "</td><td>"
+         << (seen ? Number(v.nearest_view_m) : "-") << "</td></tr>\n";
   }
   html << "</table>\n";
 

@@ -93,6 +93,8 @@ TEST_F(ReportWriterTest, WritesThePagesTheFiguresAndThePhotos) {
   EXPECT_THAT(html, HasSubstr("<img src=\"map.svg\""));
   EXPECT_THAT(html, HasSubstr("src=\"victims/robot1_1.jpg\""));
   EXPECT_THAT(html, HasSubstr("robot1/slam"));
+  EXPECT_THAT(html, HasSubstr("<th>first in view (s)</th>"));
+  EXPECT_EQ(report["victims"]["sightings"][0]["true_id"], "v1");
   // Text from the recording is escaped, not markup.
   EXPECT_THAT(html, HasSubstr("&lt;b&gt;face&lt;/b&gt;"));
   EXPECT_THAT(html, Not(HasSubstr("<b>face")));
@@ -112,7 +114,7 @@ TEST_F(ReportWriterTest, TheExplorationPlotEndsAtTheLastSample) {
   const std::string svg = RenderExploredSvg(score_);
   EXPECT_EQ(Count(svg, "<polyline "), 1);
   EXPECT_THAT(svg, HasSubstr("16 m²"));
-  EXPECT_THAT(SummaryText(inputs_), HasSubstr("1 of 1 found, 0 false"));
+  EXPECT_THAT(SummaryText(inputs_), HasSubstr("1 of 1 found, 0 false (0 in a camera's view)"));
   EXPECT_THAT(SummaryText(inputs_), HasSubstr("/robot1/map_segments delivered 100.0 %"));
 }
 

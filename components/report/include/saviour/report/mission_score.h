@@ -37,6 +37,20 @@ struct VictimScore {
   bool duplicate = false;       // ... that an earlier report already found
 };
 
+// When a true victim was before a robot's camera, within the detector's reach and not hidden
+// by a wall: the chances the detector had, so a missed victim says whether it was never seen
+// or seen and not recognised.
+struct VictimSighting {
+  std::string true_id;
+  std::string posture;          // "lying", "sitting" or "standing"; "" when the world does not say
+  bool found = false;           // some report found it (MissionScore::victims)
+  double in_view_s = 0;         // robot-seconds in view, summed over the robots
+  double first_in_view_s = -1;  // simulated seconds since the mission began; -1: never
+  std::string first_seen_by;
+  double nearest_view_m = 0;  // lens to victim, the nearest while in view (0 when never)
+  double facing_view_s = 0;   // of in_view_s, upright and facing the lens within 90 degrees
+};
+
 struct MissionScore {
   std::vector<RobotScore> robots;
   std::vector<VictimScore> victims;
@@ -48,7 +62,9 @@ struct MissionScore {
   double explored_m2 = 0;    // at the end
   double explored_fraction = 0;
   std::vector<std::pair<double, double>> explored_fraction_over_time;  // (s, fraction)
-  uint32_t collisions = 0;                                             // all robots
+  std::vector<VictimSighting> sightings;                               // per true victim
+  double sighting_reach_m = 0;  // ScoreOptions::detector_reach_m they used
+  uint32_t collisions = 0;      // all robots
   double duration_s = 0;
 };
 
@@ -56,7 +72,17 @@ struct ScoreOptions {
   double coverage_cell_m = 0.5;  // must match the simulator's (SimulationOptions)
   double laser_range_m = 20.0;
   double max_interpolation_gap_s = 0.5;  // truth samples further apart do not judge a pose
+  // The robots' camera (simulator::CameraOptions) and how far the detector reports from
+  // (victim_detection's localisation.max_range_m).
+  double camera_fov_rad = 1.0471975511965976;
+  double camera_mount_forward_m = 0.2;
+  double detector_reach_m = 2.8;
+  // A victim this close to the image's side is cut by its border and not localised.
+  double victim_half_width_m = 0.3;
 };
+
+// The recording's true victims if it has them, else the world file's.
+std::vector<TrueVictim> TrueVictims(const MissionRecord& record, const simulator::World& world);
 
 MissionScore ScoreMission(const MissionRecord& record, const simulator::World& world,
                           const ScoreOptions& options = {});
