@@ -35,7 +35,7 @@ nlohmann::json ReadJson(const fs::path& path) {
 }
 
 int Run(const std::string& run_dir, const std::string& world_path, std::string recording,
-        std::string output) {
+        std::string output, double detector_reach_m) {
   if (recording.empty()) recording = (fs::path(run_dir) / "mission.mcap").string();
   if (output.empty()) output = (fs::path(run_dir) / "report").string();
   auto world = simulator::LoadWorldFile(world_path);
@@ -54,6 +54,9 @@ int Run(const std::string& run_dir, const std::string& world_path, std::string r
   report::ScoreOptions options;
   options.coverage_cell_m = simulation.coverage_cell_m;
   options.laser_range_m = simulation.laser.range_max_m;
+  options.camera_fov_rad = simulation.camera.horizontal_fov_rad;
+  options.camera_mount_forward_m = simulation.camera.mount_forward_m;
+  options.detector_reach_m = detector_reach_m;
   const report::MissionScore score = report::ScoreMission(record.value(), world.value(), options);
 
   report::ReportInputs inputs;
@@ -91,10 +94,16 @@ int main(int argc, char** argv) {
       "The mission report of a run: maps, trajectories, victims, exploration, SLAM "
       "error, radio and component figures"};
   std::string run_dir, world, recording, output;
+  double detector_reach_m = report::ScoreOptions{}.detector_reach_m;
   app.add_option("run_dir", run_dir, "the run's folder (saviour launch --run-dir)")->required();
   app.add_option("--world", world, "the world file the mission ran in")->required();
   app.add_option("--recording", recording, "the MCAP recording (default RUN_DIR/mission.mcap)");
   app.add_option("-o,--output", output, "where the report goes (default RUN_DIR/report)");
+  app.add_option("--detector-reach", detector_reach_m,
+                 "how far from the camera a victim counts as seen, m (the victim nodes' "
+                 "localisation.max_range_m)")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
-  return Run(run_dir, world, recording, output);
+  return Run(run_dir, world, recording, output, detector_reach_m);
 }
