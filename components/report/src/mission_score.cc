@@ -5,6 +5,7 @@
 #include <limits>
 #include <set>
 
+#include "saviour/simulator/camera.h"
 #include "saviour/simulator/explorable_area.h"
 #include "saviour/simulator/segment_index.h"
 
@@ -70,24 +71,27 @@ const char* PostureName(simulator::Posture posture) {
   return "";
 }
 
-// Whether the lens at `lens` (looking along `yaw_rad`) sees `victim` whole, within reach.
-// Walls and closed doors hide any victim; obstacles (0.75 m, just under the lens) a lying one.
-// Debris (0.45 m) hides none: the lens, 0.8 m up, looks over it.
-bool InView(const Vec2& lens, double yaw_rad, const simulator::Victim& victim,
+// Whether a robot at `pose` has `victim` whole in its camera's view and within the detector's
+// reach (from the robot's centre, as the victim node's localisation.max_range_m). The figure
+// is drawn turned to the lens, its full width across the view. Walls and closed doors hide
+// any victim; obstacles (0.75 m, just under the lens) a lying one. Debris (0.45 m) hides
+// none: the lens, 0.8 m up, looks over it.
+bool InView(const TimedPose& pose, const simulator::Victim& victim,
             const simulator::SegmentIndex& index, const ScoreOptions& options,
             std::vector<simulator::SegmentIndex::RayHit>* hits) {
+  if ((victim.position - pose.position).norm() > options.detector_reach_m) return false;
+  const Vec2 heading(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
+  const Vec2 lens = pose.position + options.camera_mount_forward_m * heading;
   const Vec2 to_victim = victim.position - lens;
   const double distance = to_victim.norm();
-  if (distance > options.detector_reach_m || distance <= options.victim_half_width_m) {
-    return false;
-  }
+  const double half_width = simulator::FigureSizeOf(victim.posture).width_m / 2;
+  if (distance <= half_width) return false;
   const double bearing =
-      std::remainder(std::atan2(to_victim.y(), to_victim.x()) - yaw_rad, 2 * M_PI);
-  if (std::abs(bearing) + std::atan(options.victim_half_width_m / distance) >
-      options.camera_fov_rad / 2) {
+      std::remainder(std::atan2(to_victim.y(), to_victim.x()) - pose.yaw_rad, 2 * M_PI);
+  if (std::abs(bearing) + std::atan(half_width / distance) > options.camera_fov_rad / 2) {
     return false;
   }
-  index.RayHits(lens, to_victim / distance, distance - options.victim_half_width_m, hits);
+  index.RayHits(lens, to_victim / distance, distance - 0.3, hits);
   const bool lying = victim.posture == simulator::Posture::kLying;
   for (const simulator::SegmentIndex::RayHit& hit : *hits) {
     const simulator::SurfaceKind kind = index.segments()[hit.segment].kind;
@@ -119,17 +123,15 @@ std::vector<VictimSighting> Sightings(const MissionRecord& record, const simulat
     for (const auto& [id, robot] : record.robots) {
       for (size_t i = 0; i + 1 < robot.truth.size(); ++i) {
         const TimedPose& pose = robot.truth[i];
-        const Vec2 heading(std::cos(pose.yaw_rad), std::sin(pose.yaw_rad));
-        const Vec2 lens = pose.position + options.camera_mount_forward_m * heading;
-        if (!InView(lens, pose.yaw_rad, victim, index, options, &hits)) continue;
+        if (!InView(pose, victim, index, options, &hits)) continue;
         // Each sample stands for the time to the next one, up to the interpolation gap.
         const double dt = std::min(
             static_cast<double>(robot.truth[i + 1].stamp_ns - pose.stamp_ns) * 1e-9, max_gap_s);
         const double time_s = static_cast<double>(pose.stamp_ns - start_ns) * 1e-9;
-        const double distance = (victim.position - lens).norm();
+        const double distance = (victim.position - pose.position).norm();
         sighting.in_view_s += dt;
         if (victim.posture != simulator::Posture::kLying &&
-            facing.dot(lens - victim.position) > 0) {
+            facing.dot(pose.position - victim.position) > 0) {
           sighting.facing_view_s += dt;
         }
         if (sighting.first_in_view_s < 0 || time_s < sighting.first_in_view_s) {

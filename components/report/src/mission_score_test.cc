@@ -115,8 +115,8 @@ simulator::World WalledCorridor() {
 TEST(MissionScoreTest, AVictimIsInViewWithinReachBeforeTheLensAndNotBehindAWall) {
   MissionRecord record;
   RobotRecord robot;
-  // 10 s at x = 0.5 facing +x (lens at 0.7: "near" 2.8 m ahead, "behind_the_wall" 5.8 m, past
-  // the wall), then 10 s at x = 1.5 facing -x (both behind the lens).
+  // 10 s at x = 0.5 facing +x ("near" 3 m ahead, "behind_the_wall" 6 m, past the wall), then
+  // 10 s at x = 1.5 facing -x (both behind the lens).
   for (int i = 0; i < 200; ++i) {
     const bool back = i >= 100;
     robot.truth.push_back({i * kSecond / 10, Vec2(back ? 1.5 : 0.5, 1.0), back ? M_PI : 0.0});
@@ -124,7 +124,7 @@ TEST(MissionScoreTest, AVictimIsInViewWithinReachBeforeTheLensAndNotBehindAWall)
   record.robots["robot1"] = robot;
   record.victims = {{"robot1/1", "robot1", 3 * kSecond, Vec2(3.4, 1.1)}};
   ScoreOptions options;
-  options.detector_reach_m = 6.0;
+  options.detector_reach_m = 6.1;
   const MissionScore score = ScoreMission(record, WalledCorridor(), options);
   ASSERT_EQ(score.sightings.size(), 2u);
   const VictimSighting& near = score.sightings[0];
@@ -135,28 +135,50 @@ TEST(MissionScoreTest, AVictimIsInViewWithinReachBeforeTheLensAndNotBehindAWall)
   EXPECT_NEAR(near.facing_view_s, 10.0, 0.15);  // it faces -x, towards the lens
   EXPECT_DOUBLE_EQ(near.first_in_view_s, 0.0);
   EXPECT_EQ(near.first_seen_by, "robot1");
-  EXPECT_NEAR(near.nearest_view_m, 2.8, 1e-9);
+  EXPECT_NEAR(near.nearest_view_m, 3.0, 1e-9);
   const VictimSighting& hidden = score.sightings[1];
   EXPECT_FALSE(hidden.found);
   EXPECT_EQ(hidden.in_view_s, 0.0);
   EXPECT_EQ(hidden.first_in_view_s, -1.0);
 
   // Out of reach: nothing is in view.
-  options.detector_reach_m = 2.5;
+  options.detector_reach_m = 2.9;
   EXPECT_EQ(ScoreMission(record, WalledCorridor(), options).sightings[0].in_view_s, 0.0);
 }
 
-TEST(MissionScoreTest, AVictimAtTheImagesSideIsNotInView) {
-  MissionRecord record;
-  RobotRecord robot;
-  // The lens at (1.2, 1) facing +x; "near" at (3.5, 1) is 2.3 m ahead. Turned 25 degrees away,
-  // its centre is inside the 30-degree half field of view but its near side is cut.
-  for (int i = 0; i < 10; ++i) {
-    robot.truth.push_back({i * kSecond / 10, Vec2(1.0, 1.0), 25.0 * M_PI / 180});
-  }
-  record.robots["robot1"] = robot;
-  const MissionScore score = ScoreMission(record, WalledCorridor());
-  EXPECT_EQ(score.sightings[0].in_view_s, 0.0);
+TEST(MissionScoreTest, AVictimCutByTheImagesSideIsNotInView) {
+  // From (1, 1), "near" (sitting, 0.6 m wide) is 2.5 m ahead. Turned 25 degrees away, its
+  // centre is inside the 30-degree half field of view but its side is cut; turned 20, whole.
+  auto turned = [](double degrees) {
+    MissionRecord record;
+    for (int i = 0; i < 10; ++i) {
+      record.robots["robot1"].truth.push_back(
+          {i * kSecond / 10, Vec2(1.0, 1.0), degrees * M_PI / 180});
+    }
+    return ScoreMission(record, WalledCorridor()).sightings[0].in_view_s;
+  };
+  EXPECT_EQ(turned(25), 0.0);
+  EXPECT_NEAR(turned(20), 0.9, 1e-9);
+}
+
+TEST(MissionScoreTest, ALyingVictimNeedsItsWholeLengthInView) {
+  // A lying figure is drawn 1.7 m wide: 2.5 m ahead, it fits only within 11 degrees or so.
+  auto world = simulator::ParseWorld(
+      "name: open\nrobots:\n  - {id: robot1, pose: [1, 1, 0]}\n"
+      "walls:\n  - {polyline: [[0, -3], [10, -3], [10, 5], [0, 5]], closed: true}\n"
+      "victims:\n  - {id: lying, position: [3.5, 1], posture: lying}\n",
+      "open.yaml");
+  ASSERT_TRUE(world.ok()) << world.status().message();
+  auto turned = [&](double degrees) {
+    MissionRecord record;
+    for (int i = 0; i < 10; ++i) {
+      record.robots["robot1"].truth.push_back(
+          {i * kSecond / 10, Vec2(1.0, 1.0), degrees * M_PI / 180});
+    }
+    return ScoreMission(record, world.value()).sightings[0].in_view_s;
+  };
+  EXPECT_NEAR(turned(8), 0.9, 1e-9);
+  EXPECT_EQ(turned(20), 0.0);  // a sitting victim there would be in view (above)
 }
 
 TEST(MissionScoreTest, ExploredFractionIsOfTheExplorableArea) {

@@ -359,7 +359,7 @@ Status WriteReport(const std::string& directory, const ReportInputs& inputs) {
   html << "</table>\n";
   html << "<p>Every true victim, and when it was before a robot's camera: within "
        << Number(score.sighting_reach_m, 1)
-       << " m of the lens (the detector's reach), whole in the image, no wall between (nor "
+       << " m of the robot (the detector's reach), whole in the image, no wall between (nor "
        << "rubble, for a lying victim); time summed over the robots. A victim seen and not "
        << "found is the detector's miss; one never seen, the exploration's.</p>\n"
        << "<table><tr><th>victim</th><th>posture</th><th>found</th><th>in view (s)</th>"

@@ -119,18 +119,24 @@ struct Figure {
 };
 
 Figure FigureFor(Posture posture) {
-  switch (posture) {
-    case Posture::kStanding:
-      return {0.55, 1.70, 0.50, false};
-    case Posture::kSitting:
-      return {0.60, 1.15, 0.70, false};
-    case Posture::kLying:
-      return {1.70, 0.40, 0.50, true};
-  }
-  return {0.55, 1.70, 0.50, false};
+  const VictimFigureSize size = FigureSizeOf(posture);
+  const bool lying = posture == Posture::kLying;
+  return {size.width_m, size.height_m, posture == Posture::kSitting ? 0.70 : 0.50, lying};
 }
 
 }  // namespace
+
+VictimFigureSize FigureSizeOf(Posture posture) {
+  switch (posture) {
+    case Posture::kStanding:
+      return {0.55, 1.70};
+    case Posture::kSitting:
+      return {0.60, 1.15};
+    case Posture::kLying:
+      return {1.70, 0.40};
+  }
+  return {0.55, 1.70};
+}
 
 Status Validate(const CameraOptions& o) {
   if (o.width < 16 || o.height < 16 || o.width > 4096 || o.height > 4096) {

@@ -47,7 +47,7 @@ struct VictimSighting {
   double in_view_s = 0;         // robot-seconds in view, summed over the robots
   double first_in_view_s = -1;  // simulated seconds since the mission began; -1: never
   std::string first_seen_by;
-  double nearest_view_m = 0;  // lens to victim, the nearest while in view (0 when never)
+  double nearest_view_m = 0;  // robot to victim, the nearest while in view (0 when never)
   double facing_view_s = 0;   // of in_view_s, upright and facing the lens within 90 degrees
 };
 
@@ -76,9 +76,7 @@ struct ScoreOptions {
   // (victim_detection's localisation.max_range_m).
   double camera_fov_rad = 1.0471975511965976;
   double camera_mount_forward_m = 0.2;
-  double detector_reach_m = 2.8;
-  // A victim this close to the image's side is cut by its border and not localised.
-  double victim_half_width_m = 0.3;
+  double detector_reach_m = 2.8;  // from the robot's centre
 };
 
 // The recording's true victims if it has them, else the world file's.

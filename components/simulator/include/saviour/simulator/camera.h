@@ -46,6 +46,14 @@ struct CameraOptions {
 
 Status Validate(const CameraOptions& options);
 
+// The figure the camera draws for a victim, always turned to the lens: a lying one on its
+// side, as wide as a person is tall.
+struct VictimFigureSize {
+  double width_m;
+  double height_m;
+};
+VictimFigureSize FigureSizeOf(Posture posture);
+
 class Camera {
  public:
   // Victim appearance k uses textures[k % size]; with none, figures get a plain drawn head.
