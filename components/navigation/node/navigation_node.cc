@@ -85,6 +85,8 @@ Status NavigationNode::Init() {
       Subscribe<saviour_msgs::msg::VictimReport>(keep(), "victims", "events", &Self::OnVictim));
   results.push_back(Subscribe<saviour_msgs::msg::VictimReport>(keep(), "/station/victims", "events",
                                                                &Self::OnVictim));
+  results.push_back(Subscribe<saviour_msgs::msg::VictimReport>(keep(), "victim_cues", "sensor_data",
+                                                               &Self::OnVictimCue));
   for (const std::string& teammate : options_.teammates) {
     if (teammate == options_.robot_id) continue;
     results.push_back(Subscribe<saviour_msgs::msg::RobotStatus>(keep(), "/" + teammate + "/status",
@@ -204,6 +206,12 @@ void NavigationNode::OnVictim(const saviour_msgs::msg::VictimReport& msg) {
     return Bad("victim report " + msg.victim_id() + " is not finite");
   }
   navigator_.SetVictim(msg.victim_id(), Victim{Vec2(p.x(), p.y()), msg.confidence()});
+}
+
+void NavigationNode::OnVictimCue(const saviour_msgs::msg::VictimReport& msg) {
+  const auto& p = msg.position();
+  if (!std::isfinite(p.x()) || !std::isfinite(p.y())) return Bad("victim cue is not finite");
+  navigator_.SetVictimCue(Vec2(p.x(), p.y()), Now());
 }
 
 void NavigationNode::OnTeammate(const saviour_msgs::msg::RobotStatus& msg) {

@@ -51,6 +51,7 @@ class NavigationNode {
   void OnPose(const geometry_msgs::msg::PoseStamped& msg);
   void OnCommand(const saviour_msgs::msg::OperatorCommand& msg);
   void OnVictim(const saviour_msgs::msg::VictimReport& msg);
+  void OnVictimCue(const saviour_msgs::msg::VictimReport& msg);
   void OnTeammate(const saviour_msgs::msg::RobotStatus& msg);
   void Control();
   void PublishStatus();

@@ -55,6 +55,8 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("waypoint_tolerance_m", &o.waypoint_tolerance_m);
   b.Bind("victim_stop_distance_m", &o.victim_stop_distance_m);
   b.Bind("victim_min_confidence", &o.victim_min_confidence);
+  b.Bind("victim_cue_timeout_s", &o.victim_cue_timeout_s);
+  b.Bind("victim_cue_known_m", &o.victim_cue_known_m);
   b.Bind("teleop_timeout_s", &o.teleop_timeout_s);
   b.Bind("stuck_window_s", &o.stuck_window_s);
   b.Bind("stuck_distance_m", &o.stuck_distance_m);

@@ -82,6 +82,16 @@ void Navigator::SetTeammate(const std::string& id, const Vec2& position, bool st
 
 void Navigator::SetVictim(const std::string& id, const Victim& victim) { victims_[id] = victim; }
 
+void Navigator::SetVictimCue(const Vec2& position, double time_s) {
+  victim_cues_.erase(std::remove_if(victim_cues_.begin(), victim_cues_.end(),
+                                    [&](const VictimCue& cue) {
+                                      return (cue.position - position).norm() <
+                                             options_.victim_cue_known_m;
+                                    }),
+                     victim_cues_.end());
+  victim_cues_.push_back({position, time_s});
+}
+
 void Navigator::SetNeighbours(std::vector<Neighbour> neighbours) {
   neighbours_ = std::move(neighbours);
 }
@@ -461,6 +471,25 @@ NavigationOutput Navigator::FollowField(NavigationOutput output, double time_s) 
     inputs.uncleared = planned ? *planned : coverage_.Attraction(pose_->position);
     for (const auto& [id, victim] : victims_) {
       if (Attracts(victim)) inputs.victims.push_back(victim.position);
+    }
+    victim_cues_.erase(std::remove_if(victim_cues_.begin(), victim_cues_.end(),
+                                      [&](const VictimCue& cue) {
+                                        return time_s - cue.time_s > options_.victim_cue_timeout_s;
+                                      }),
+                       victim_cues_.end());
+    bool cued = false;
+    for (const VictimCue& cue : victim_cues_) {
+      const bool known = std::any_of(victims_.begin(), victims_.end(), [&](const auto& entry) {
+        return (entry.second.position - cue.position).norm() < options_.victim_cue_known_m;
+      });
+      if (!known) inputs.victims.push_back(cue.position);
+      cued = cued || !known;
+    }
+    // A cue is a victim in sight but too far to report: go and look rather than explore on,
+    // or the pull towards uncleared floor turns the camera away from it (seen in missions).
+    if (cued) {
+      planned.reset();
+      inputs.uncleared = Vec2::Zero();
     }
     inputs.neighbours = neighbours_;
   } else if (mode_ == Mode::kStuck) {

@@ -283,6 +283,43 @@ TEST(NavigatorTest, StopsAndStaysAtAVictimUnlessATeammateIsAlreadyThere) {
   EXPECT_EQ(other.Update(1).mode, Mode::kExplore);
 }
 
+TEST(NavigatorTest, AVictimCueAttractsUntilItIsOldButNeverStopsTheRobot) {
+  Navigator navigator(Options(Mode::kExplore));
+  navigator.SetPose(Pose2{Vec2(0, 0), 0}, 0);
+  Scan(&navigator, 25);
+  EXPECT_GT(navigator.Update(0).forces.uncleared.norm(), 0);  // exploring
+  navigator.SetVictimCue(Vec2(0, 4), 0);
+  NavigationOutput out = navigator.Update(0);
+  EXPECT_GT(out.forces.victims.y(), 0);
+  EXPECT_NEAR(out.forces.victims.x(), 0, 1e-12);
+  EXPECT_EQ(out.forces.uncleared, Vec2::Zero());  // it looks rather than explores on
+  // Seen again 0.5 m on: the newer sighting replaces the old one.
+  navigator.SetVictimCue(Vec2(0.5, 4), 1);
+  out = navigator.Update(1);
+  EXPECT_GT(out.forces.victims.x(), 0);
+  // At the cue, the robot does not stop: only a report can do that.
+  navigator.SetPose(Pose2{Vec2(0.5, 3.8), 0}, 2);
+  EXPECT_EQ(navigator.Update(2).mode, Mode::kExplore);
+  // Not seen for longer than victim_cue_timeout_s (3 s): it no longer attracts.
+  navigator.SetPose(Pose2{Vec2(0, 0), 0}, 4.5);
+  out = navigator.Update(4.5);
+  EXPECT_EQ(out.forces.victims, Vec2::Zero());
+}
+
+TEST(NavigatorTest, AVictimCueNearAKnownVictimDoesNotAttract) {
+  Navigator navigator(Options(Mode::kExplore));
+  navigator.SetPose(Pose2{Vec2(0, 0), 0}, 0);
+  Scan(&navigator, 25);
+  // Found already, and a teammate stays with it: neither the report nor a cue of it attracts.
+  navigator.SetTeammate("robot2", Vec2(0.5, 4), /*stopped_at_victim=*/true);
+  navigator.SetVictim("robot2/1", Victim{Vec2(0, 4), 0.9});
+  navigator.SetVictimCue(Vec2(0.3, 3.2), 0);
+  EXPECT_EQ(navigator.Update(0).forces.victims, Vec2::Zero());
+  // A cue elsewhere does.
+  navigator.SetVictimCue(Vec2(4, 0), 0.1);
+  EXPECT_GT(navigator.Update(0.1).forces.victims.x(), 0);
+}
+
 TEST(NavigatorTest, DetectsBeingStuckAndEscapes) {
   NavigatorOptions options = Options(Mode::kGoal);
   Navigator navigator(options);

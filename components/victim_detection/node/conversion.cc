@@ -101,4 +101,19 @@ saviour_msgs::msg::VictimReport ToVictimReport(const TrackedVictim& victim,
   return report;
 }
 
+saviour_msgs::msg::VictimReport ToVictimCue(const Observation& observation,
+                                            const std::string& robot_id, int64_t stamp_ns) {
+  saviour_msgs::msg::VictimReport cue;
+  cue.victim_id(robot_id + "/cue");
+  cue.robot_id(robot_id);
+  cue.header().stamp(TimeFromNs(stamp_ns));
+  cue.header().frame_id("map");
+  cue.position().x(observation.map.x);
+  cue.position().y(observation.map.y);
+  cue.confidence(static_cast<float>(observation.confidence));
+  cue.evidence(observation.evidence);
+  cue.detector(fmt::format("cue at {:.1f} m: {}", observation.range_m, observation.summary));
+  return cue;
+}
+
 }  // namespace saviour::victims

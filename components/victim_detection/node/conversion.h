@@ -32,6 +32,11 @@ saviour_msgs::msg::VictimReport ToVictimReport(const TrackedVictim& victim,
                                                const std::string& robot_id, int64_t stamp_ns,
                                                const cv::Mat& rgb, int jpeg_quality);
 
+// A victim cue: one detection beyond the reporting range, as `/<robot>/victim_cues` carries it
+// (victim_id "<robot_id>/cue", no snapshot, covariance unknown).
+saviour_msgs::msg::VictimReport ToVictimCue(const Observation& observation,
+                                            const std::string& robot_id, int64_t stamp_ns);
+
 }  // namespace saviour::victims
 
 #endif  // SAVIOUR_VICTIM_DETECTION_NODE_CONVERSION_H_

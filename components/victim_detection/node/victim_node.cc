@@ -33,6 +33,7 @@ Status ApplyParameters(const dds::Parameters& parameters, VictimNodeOptions* o) 
       {"tracker.candidate_timeout_s", &o->tracker.candidate_timeout_s},
       {"tracker.republish_shift_m", &o->tracker.republish_shift_m},
       {"localisation.max_range_m", &o->localisation.max_range_m},
+      {"cue_range_m", &o->cue_range_m},
   };
   std::map<std::string, int*> ints = {{"tracker.probable_hits", &o->tracker.probable_hits},
                                       {"tracker.definite_hits", &o->tracker.definite_hits},
@@ -70,6 +71,9 @@ Status ApplyParameters(const dds::Parameters& parameters, VictimNodeOptions* o) 
     return Status::Error("need 1.01 <= detector.hog_scale <= 2, detector.hog_stride_px 4, 8, ...");
   }
   if (o->max_waiting_images < 0) return Status::Error("max_waiting_images must be >= 0");
+  if (!(o->cue_range_m >= 0 && std::isfinite(o->cue_range_m))) {
+    return Status::Error("cue_range_m must be a finite number >= 0 (0: no cues)");
+  }
   if (o->tracker.probable_hits < 1 || o->tracker.definite_hits < o->tracker.probable_hits) {
     return Status::Error("need 1 <= tracker.probable_hits <= tracker.definite_hits");
   }
@@ -101,6 +105,10 @@ Status VictimNode::Init() {
       node_->CreatePublisher<saviour_msgs::msg::VictimReport>(prefix + "/victims", "events");
   if (!publisher.ok()) return publisher.status();
   reports_publisher_ = publisher.value();
+  auto cues = node_->CreatePublisher<saviour_msgs::msg::VictimReport>(prefix + "/victim_cues",
+                                                                      "sensor_data");
+  if (!cues.ok()) return cues.status();
+  cues_publisher_ = cues.value();
   auto image = node_->CreateSubscription<sensor_msgs::msg::Image>(
       prefix + "/camera/image", "sensor_data",
       [this](const sensor_msgs::msg::Image& m, const dds::SampleInfo&) { OnImage(m); });
@@ -225,12 +233,22 @@ void VictimNode::Process(const StampedImage& stamped) {
   const CameraModel camera =
       CameraModel::FromHorizontalFov(image.cols, image.rows, options_.horizontal_fov_rad,
                                      options_.camera_height_m, options_.camera_forward_m);
+  LocalisationOptions localisation = options_.localisation;
+  localisation.max_range_m = std::max(localisation.max_range_m, options_.cue_range_m);
   std::vector<Observation> observations;
   for (const auto& h : detections.value().victims) {
-    auto fix = Localise(camera, h, *pose, ScanNearest(stamp), options_.localisation);
+    auto fix = Localise(camera, h, *pose, ScanNearest(stamp), localisation);
     if (!fix.ok()) continue;
-    observations.push_back(
-        {fix.value().map, h.confidence, h.evidence, fix.value().range_m, h.Summary()});
+    Observation observation{fix.value().map, h.confidence, h.evidence, fix.value().range_m,
+                            h.Summary()};
+    if (observation.range_m <= options_.localisation.max_range_m) {
+      observations.push_back(std::move(observation));
+    } else if (Status s = cues_publisher_->Publish(ToVictimCue(observation, options_.robot, stamp));
+               s.ok()) {
+      ++cues_;
+    } else {
+      node_->logger().Error("cannot publish victim cue: {}", s.message());
+    }
   }
   for (size_t index : tracker_.AddFrame(observations, stamp)) {
     const TrackedVictim& v = tracker_.victims()[index];
@@ -308,9 +326,9 @@ int RunVictimNode(const std::vector<std::string>& remaining) {
               node.value()->node().domain_id());
   std::fflush(stdout);
   node.value()->node().executor().Spin();
-  std::printf("%d images, %d rejected, %d without a pose, %d reports\n", node.value()->images(),
-              node.value()->rejected_images(), node.value()->images_without_pose(),
-              node.value()->reports());
+  std::printf("%d images, %d rejected, %d without a pose, %d reports, %d cues\n",
+              node.value()->images(), node.value()->rejected_images(),
+              node.value()->images_without_pose(), node.value()->reports(), node.value()->cues());
   return 0;
 }
 

@@ -45,6 +45,11 @@ struct VictimNodeOptions {
     o.max_range_m = 2.8;
     return o;
   }();
+  // Detections beyond localisation.max_range_m up to this range are not tracked or reported
+  // but published as cues on /<robot>/victim_cues, which draw the navigation near enough for
+  // a report (the detector finds 72 % of victims at 4-5 m, placed 0.3 m off on average). 0:
+  // no cues.
+  double cue_range_m = 4.5;
   double horizontal_fov_rad = 1.0471975511965976;  // the simulator camera's
   double camera_height_m = 0.8;
   double camera_forward_m = 0.2;
@@ -70,6 +75,7 @@ class VictimNode {
   int rejected_images() const { return rejected_images_; }
   int images_without_pose() const { return images_without_pose_; }
   int reports() const { return reports_; }
+  int cues() const { return cues_; }
 
   // The callbacks (public for tests on the fake backend).
   void OnImage(const sensor_msgs::msg::Image& image);
@@ -96,8 +102,9 @@ class VictimNode {
   std::deque<std::pair<int64_t, ScanView>> scans_;  // (stamp, scan), oldest first
   std::deque<StampedImage> waiting_;                // newer than every pose so far, oldest first
   std::shared_ptr<dds::Publisher<saviour_msgs::msg::VictimReport>> reports_publisher_;
+  std::shared_ptr<dds::Publisher<saviour_msgs::msg::VictimReport>> cues_publisher_;
   std::vector<std::shared_ptr<void>> subscriptions_;
-  int images_ = 0, rejected_images_ = 0, images_without_pose_ = 0, reports_ = 0;
+  int images_ = 0, rejected_images_ = 0, images_without_pose_ = 0, reports_ = 0, cues_ = 0;
 };
 
 // The `node` subcommand: its options on `app`, and running it with the remaining arguments

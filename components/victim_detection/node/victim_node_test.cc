@@ -105,6 +105,38 @@ TEST_F(VictimNodeTest, FramesOfOneVictimGiveOneFusedVictimInTheMapFrame) {
   EXPECT_FALSE(last.snapshot().data().empty());
 }
 
+TEST_F(VictimNodeTest, AVictimBeyondTheReportingRangeIsACueNotAReport) {
+  std::vector<saviour_msgs::msg::VictimReport> cues;
+  auto sub = listener_->CreateSubscription<saviour_msgs::msg::VictimReport>(
+      "/robot1/victim_cues", "sensor_data",
+      [&](const saviour_msgs::msg::VictimReport& r, const dds::SampleInfo&) { cues.push_back(r); });
+  ASSERT_TRUE(sub.ok());
+  SceneSpec spec;
+  spec.posture = simulator::Posture::kSitting;
+  spec.distance_m = 3.6;  // beyond localisation.max_range_m (2.8), within cue_range_m (4.5)
+  spec.bearing_rad = 0.1;
+  spec.seed = 5;
+  const Scene scene = renderer_->Render(spec);
+  for (int frame = 0; frame < 8; ++frame) {
+    const int64_t t = 1'000'000'000 + frame * 200'000'000LL;
+    Pose(0, 0, 0, t);
+    node_->OnImage(ImageOf(scene.rgb, t));
+  }
+  // sensor_data keeps the last few: the listener, not spinning meanwhile, gets the newest.
+  listener_->executor().SpinUntil([&] { return cues.size() >= 3; }, 5s);
+  EXPECT_EQ(node_->reports(), 0);
+  EXPECT_TRUE(reports_.empty());
+  ASSERT_GE(cues.size(), 3u);
+  EXPECT_GE(node_->cues(), static_cast<int>(cues.size()));
+  const auto truth = scene.world.victims[0].position;  // the scene's robot frame is the map's
+  for (const auto& cue : cues) {
+    EXPECT_EQ(cue.victim_id(), "robot1/cue");
+    EXPECT_NEAR(cue.position().x(), truth.x(), 0.8);
+    EXPECT_NEAR(cue.position().y(), truth.y(), 0.8);
+    EXPECT_TRUE(cue.snapshot().data().empty());
+  }
+}
+
 // SLAM's pose of an image's time arrives after the image, and the robot is turning: the image
 // waits for it and is localised with the pose interpolated to its stamp, not with the nearest.
 TEST_F(VictimNodeTest, AnImageWaitsForItsPoseAndTakesThePoseOfItsTime) {

@@ -109,9 +109,15 @@ struct NavigatorOptions {
   double waypoint_tolerance_m = 0.5;
   double victim_stop_distance_m = 1.0;  // rule 5: closer than this, stop and stay
   double victim_min_confidence = 0.5;   // probable (>= 0.5) and definite victims attract
-  double teleop_timeout_s = 0.5;        // dead-man: no teleop message for this long, stop
-  double stuck_window_s = 8.0;          // progress is judged over this window ...
-  double stuck_distance_m = 0.25;       // ... and must exceed this
+  // A victim cue (the detector's sighting too far off to report) attracts like a victim, and
+  // in place of the uncleared floor, so the robot goes near enough for the detector to decide,
+  // for this long after it was last seen; it never stops the robot. Cues within
+  // victim_cue_known_m of a known victim do not attract: that one is found or being seen to.
+  double victim_cue_timeout_s = 3.0;
+  double victim_cue_known_m = 1.5;
+  double teleop_timeout_s = 0.5;   // dead-man: no teleop message for this long, stop
+  double stuck_window_s = 8.0;     // progress is judged over this window ...
+  double stuck_distance_m = 0.25;  // ... and must exceed this
   double escape_duration_s = 3.0;
   int obstacle_sectors = 24;  // the live scan enters the field as one point per sector
   // Returns of the scans in the last scan_memory_s (map frame) join the live scan in the
@@ -168,6 +174,9 @@ class Navigator {
   void SetWalls(std::vector<Segment2> segments);  // a full map replaces what was added
   void SetTeammate(const std::string& id, const Vec2& position, bool stopped_at_victim);
   void SetVictim(const std::string& id, const Victim& victim);
+  // A cue seen at `time_s` (the clock Update runs on); the newest replaces one within
+  // victim_cue_known_m of it.
+  void SetVictimCue(const Vec2& position, double time_s);
   void SetNeighbours(std::vector<Neighbour> neighbours);
   void HandleOrder(const Order& order);
   void SetTeleop(double linear_mps, double angular_rps, double time_s);
@@ -224,6 +233,11 @@ class Navigator {
   std::vector<Segment2> walls_;
   std::map<std::string, std::pair<Vec2, bool>> teammates_;
   std::map<std::string, Victim> victims_;
+  struct VictimCue {
+    Vec2 position;
+    double time_s;
+  };
+  std::vector<VictimCue> victim_cues_;
   std::vector<Neighbour> neighbours_;
   std::vector<Vec2> repellers_;
   CoverageGrid coverage_;
