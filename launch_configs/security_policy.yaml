@@ -41,10 +41,10 @@ enclaves:
     publish: [/<robot>/cmd_vel, /<robot>/status, /<robot>/repellers, /<robot>/navigation/markers]
     subscribe: [/clock, /<robot>/scan, /<robot>/pose, /<robot>/slam/odom, /<robot>/battery,
                 /<robot>/map_segments, /<robot>/segment_map, /<robot>/links, /<robot>/command,
-                /<robot>/teleop, /*/status, /*/victims]
+                /<robot>/teleop, /*/status, /*/victims, /<robot>/victim_cues]
 
   /<robot>/victims:
-    publish: [/<robot>/victims]
+    publish: [/<robot>/victims, /<robot>/victim_cues]
     subscribe: [/clock, /<robot>/scan, /<robot>/pose, /<robot>/camera/image, /*/victims]
 
   # A robot's radio: it re-publishes what the station and teammates send it.
