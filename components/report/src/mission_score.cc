@@ -91,6 +91,7 @@ bool InView(const TimedPose& pose, const simulator::Victim& victim,
   if (std::abs(bearing) + std::atan(half_width / distance) > options.camera_fov_rad / 2) {
     return false;
   }
+  // Up to its near side: a segment it lies against does not hide it.
   index.RayHits(lens, to_victim / distance, distance - 0.3, hits);
   const bool lying = victim.posture == simulator::Posture::kLying;
   for (const simulator::SegmentIndex::RayHit& hit : *hits) {
