@@ -10,15 +10,19 @@
 namespace saviour::report {
 namespace {
 
+// A test's world, from its YAML text; one that does not parse fails the test.
+simulator::World WorldFrom(const std::string& yaml) {
+  auto world = simulator::ParseWorld(yaml, "test.yaml");
+  EXPECT_TRUE(world.ok()) << world.status().message();
+  return world.ok() ? world.value() : simulator::World{};
+}
+
 // A 4 x 4 m room with one victim at (3, 3).
 simulator::World Room() {
-  auto world = simulator::ParseWorld(
+  return WorldFrom(
       "name: room\nvictim_scoring_radius_m: 1.0\nrobots:\n  - {id: robot1, pose: [1, 1, 0]}\n"
       "walls:\n  - {polyline: [[0, 0], [4, 0], [4, 4], [0, 4]], closed: true}\n"
-      "victims:\n  - {id: v1, position: [3, 3]}\n",
-      "room.yaml");
-  EXPECT_TRUE(world.ok()) << world.status().message();
-  return world.value();
+      "victims:\n  - {id: v1, position: [3, 3]}\n");
 }
 
 constexpr int64_t kSecond = 1000000000;
@@ -101,15 +105,23 @@ TEST(MissionScoreTest, WithoutRecordedTruthTheWorldsVictimsCount) {
 
 // A 10 x 4 m corridor split by a wall at x = 5 (a door gap at its top), a victim on each side.
 simulator::World WalledCorridor() {
-  auto world = simulator::ParseWorld(
+  return WorldFrom(
       "name: corridor\nrobots:\n  - {id: robot1, pose: [1, 1, 0]}\n"
       "walls:\n  - {polyline: [[0, 0], [10, 0], [10, 4], [0, 4]], closed: true}\n"
       "  - {polyline: [[5, 0], [5, 3]]}\n"
       "victims:\n  - {id: near, position: [3.5, 1], posture: sitting, yaw_rad: 3.14}\n"
-      "  - {id: behind_the_wall, position: [6.5, 1], posture: lying}\n",
-      "corridor.yaml");
-  EXPECT_TRUE(world.ok()) << world.status().message();
-  return world.value();
+      "  - {id: behind_the_wall, position: [6.5, 1], posture: lying}\n");
+}
+
+// Seconds the world's first victim is in view of a robot that stands 1 s at (1, 1), turned
+// `degrees` from +x.
+double InViewTurned(const simulator::World& world, double degrees) {
+  MissionRecord record;
+  for (int i = 0; i < 10; ++i) {
+    record.robots["robot1"].truth.push_back(
+        {i * kSecond / 10, Vec2(1.0, 1.0), degrees * M_PI / 180});
+  }
+  return ScoreMission(record, world).sightings[0].in_view_s;
 }
 
 TEST(MissionScoreTest, AVictimIsInViewWithinReachBeforeTheLensAndNotBehindAWall) {
@@ -149,36 +161,18 @@ TEST(MissionScoreTest, AVictimIsInViewWithinReachBeforeTheLensAndNotBehindAWall)
 TEST(MissionScoreTest, AVictimCutByTheImagesSideIsNotInView) {
   // From (1, 1), "near" (sitting, 0.6 m wide) is 2.5 m ahead. Turned 25 degrees away, its
   // centre is inside the 30-degree half field of view but its side is cut; turned 20, whole.
-  auto turned = [](double degrees) {
-    MissionRecord record;
-    for (int i = 0; i < 10; ++i) {
-      record.robots["robot1"].truth.push_back(
-          {i * kSecond / 10, Vec2(1.0, 1.0), degrees * M_PI / 180});
-    }
-    return ScoreMission(record, WalledCorridor()).sightings[0].in_view_s;
-  };
-  EXPECT_EQ(turned(25), 0.0);
-  EXPECT_NEAR(turned(20), 0.9, 1e-9);
+  EXPECT_EQ(InViewTurned(WalledCorridor(), 25), 0.0);
+  EXPECT_NEAR(InViewTurned(WalledCorridor(), 20), 0.9, 1e-9);
 }
 
 TEST(MissionScoreTest, ALyingVictimNeedsItsWholeLengthInView) {
   // A lying figure is drawn 1.7 m wide: 2.5 m ahead, it fits only within 11 degrees or so.
-  auto world = simulator::ParseWorld(
+  const simulator::World world = WorldFrom(
       "name: open\nrobots:\n  - {id: robot1, pose: [1, 1, 0]}\n"
       "walls:\n  - {polyline: [[0, -3], [10, -3], [10, 5], [0, 5]], closed: true}\n"
-      "victims:\n  - {id: lying, position: [3.5, 1], posture: lying}\n",
-      "open.yaml");
-  ASSERT_TRUE(world.ok()) << world.status().message();
-  auto turned = [&](double degrees) {
-    MissionRecord record;
-    for (int i = 0; i < 10; ++i) {
-      record.robots["robot1"].truth.push_back(
-          {i * kSecond / 10, Vec2(1.0, 1.0), degrees * M_PI / 180});
-    }
-    return ScoreMission(record, world.value()).sightings[0].in_view_s;
-  };
-  EXPECT_NEAR(turned(8), 0.9, 1e-9);
-  EXPECT_EQ(turned(20), 0.0);  // a sitting victim there would be in view (above)
+      "victims:\n  - {id: lying, position: [3.5, 1], posture: lying}\n");
+  EXPECT_NEAR(InViewTurned(world, 8), 0.9, 1e-9);
+  EXPECT_EQ(InViewTurned(world, 20), 0.0);  // a sitting victim there would be in view (above)
 }
 
 TEST(MissionScoreTest, ExploredFractionIsOfTheExplorableArea) {
