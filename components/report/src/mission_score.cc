@@ -59,18 +59,6 @@ RobotScore ScoreRobot(const std::string& id, const RobotRecord& robot, int64_t m
   return score;
 }
 
-const char* PostureName(simulator::Posture posture) {
-  switch (posture) {
-    case simulator::Posture::kLying:
-      return "lying";
-    case simulator::Posture::kSitting:
-      return "sitting";
-    case simulator::Posture::kStanding:
-      return "standing";
-  }
-  return "";
-}
-
 // Whether a robot at `pose` has `victim` whole in its camera's view and within the detector's
 // reach (from the robot's centre, as the victim node's localisation.max_range_m). The figure
 // is drawn turned to the lens, its full width across the view. Walls and closed doors hide
@@ -118,7 +106,7 @@ std::vector<VictimSighting> Sightings(const MissionRecord& record, const simulat
   for (const simulator::Victim& victim : world.victims) {
     VictimSighting sighting;
     sighting.true_id = victim.id;
-    sighting.posture = PostureName(victim.posture);
+    sighting.posture = simulator::PostureName(victim.posture);
     sighting.found = found.count(victim.id) > 0;
     const Vec2 facing(std::cos(victim.yaw_rad), std::sin(victim.yaw_rad));
     for (const auto& [id, robot] : record.robots) {

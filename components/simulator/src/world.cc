@@ -2,6 +2,18 @@
 
 namespace saviour::simulator {
 
+const char* PostureName(Posture posture) {
+  switch (posture) {
+    case Posture::kLying:
+      return "lying";
+    case Posture::kSitting:
+      return "sitting";
+    case Posture::kStanding:
+      return "standing";
+  }
+  return "?";
+}
+
 void World::Bounds(Vec2* min, Vec2* max) const {
   Vec2 lo = station_position, hi = station_position;
   auto add = [&](const Vec2& p) {

@@ -52,18 +52,6 @@ const uint8_t kSkin[3] = {255, 0, 255}, kNonSkin[3] = {0, 255, 0};
 
 }  // namespace
 
-const char* PostureName(Posture posture) {
-  switch (posture) {
-    case Posture::kLying:
-      return "lying";
-    case Posture::kSitting:
-      return "sitting";
-    case Posture::kStanding:
-      return "standing";
-  }
-  return "?";
-}
-
 simulator::RgbaTexture SkinLabelTexture(const simulator::RgbaTexture& texture) {
   simulator::RgbaTexture out = texture;
   for (int y = 0; y < texture.height; ++y) {

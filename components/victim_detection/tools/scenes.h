@@ -72,7 +72,7 @@ class SceneRenderer {
 // skin-like, is skin; the rest of the photo is not.
 simulator::RgbaTexture SkinLabelTexture(const simulator::RgbaTexture& texture);
 
-const char* PostureName(simulator::Posture posture);
+using simulator::PostureName;
 
 }  // namespace saviour::victims
 

@@ -42,7 +42,7 @@ struct VictimScore {
 // or seen and not recognised.
 struct VictimSighting {
   std::string true_id;
-  std::string posture;          // "lying", "sitting" or "standing"; "" when the world does not say
+  std::string posture;          // simulator::PostureName: "lying", "sitting" or "standing"
   bool found = false;           // some report found it (MissionScore::victims)
   double in_view_s = 0;         // robot-seconds in view, summed over the robots
   double first_in_view_s = -1;  // simulated seconds since the mission began; -1: never

@@ -25,6 +25,9 @@ struct WorldSegment {
 // Values match saviour_msgs VictimTruth_Constants POSTURE_*.
 enum class Posture : uint8_t { kLying = 0, kSitting = 1, kStanding = 2 };
 
+// "lying", "sitting" or "standing" (the world file's words); "?" for any other value.
+const char* PostureName(Posture posture);
+
 struct Victim {
   std::string id;
   Vec2 position{0, 0};  // m, world frame
