@@ -8,7 +8,6 @@ namespace saviour::slam {
 void OdometryCalibrator::AddSample(const Pose2& odo, const Pose2& matched) {
   const double f = options_.forgetting;
   const double d = odo.translation().norm();
-  const double dm = matched.translation().norm();
   sdd_ *= f;
   sdm_ *= f;
   stt_ *= f;
@@ -16,9 +15,19 @@ void OdometryCalibrator::AddSample(const Pose2& odo, const Pose2& matched) {
   sll_ *= f;
   smt_ *= f;
   sml_ *= f;
-  if (d >= options_.min_step_m) {
-    sdd_ += d * d;
-    sdm_ += d * dm;
+  // The distance scale is fitted on sums over scale_window_steps steps, not on single steps:
+  // at 20 Hz a step is a few centimetres and its noise a large part of it, which would bias a
+  // fit low (noise in the regressor). Keeping only steps that read long, or closing a window
+  // once odometry reads far enough, would keep what noise lengthened and bias it too: every
+  // step counts and windows have a fixed count. Forward components (x in the earlier pose's
+  // frame), so sideways noise adds no length and reversing counts with its sign.
+  window_odometry_m_ += odo.x;
+  window_matched_m_ += matched.x;
+  if (++window_steps_ >= options_.scale_window_steps) {
+    sdd_ += window_odometry_m_ * window_odometry_m_;
+    sdm_ += window_odometry_m_ * window_matched_m_;
+    window_odometry_m_ = window_matched_m_ = 0.0;
+    window_steps_ = 0;
   }
   stt_ += odo.theta * odo.theta;
   std_ += odo.theta * d;

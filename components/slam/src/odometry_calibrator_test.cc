@@ -27,6 +27,23 @@ TEST(OdometryCalibratorTest, LearnsScaleTurnAndCurvature) {
   EXPECT_NEAR(c.theta, 0.2, 1e-3);
 }
 
+// At 20 Hz a robot's steps are a few centimetres and odometry's noise a few millimetres: the
+// scale must come out unbiased, whichever steps happen to read long or short.
+TEST(OdometryCalibratorTest, ShortNoisyStepsGiveAnUnbiasedScale) {
+  OdometryCalibratorOptions o;
+  o.forgetting = 1.0;
+  OdometryCalibrator cal(o);
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.004);
+  for (int i = 0; i < 4000; ++i) {
+    const Pose2 truth(0.05, 0.0, 0.0);
+    const Pose2 odo(truth.x * 0.98 + noise(rng), noise(rng), 0.0);
+    const Pose2 matched(truth.x + noise(rng), truth.y + noise(rng), 0.0);
+    cal.AddSample(odo, matched);
+  }
+  EXPECT_NEAR(cal.distance_scale(), 1.0 / 0.98, 2e-3);
+}
+
 TEST(OdometryCalibratorTest, NoCorrectionBeforeEnoughTravel) {
   OdometryCalibrator cal{OdometryCalibratorOptions()};
   cal.AddSample(Pose2(1.0, 0, 0), Pose2(0.5, 0, 0));

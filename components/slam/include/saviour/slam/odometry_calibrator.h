@@ -13,8 +13,8 @@ struct OdometryCalibratorOptions {
   double min_samples_distance_m = 5.0;  // no correction before this much matched travel
   double max_scale_error = 0.1;         // scales are clamped to 1 +- this
   double max_curvature_rad_per_m = 0.02;
-  double min_step_m = 0.05;   // shorter steps do not inform the distance scale
-  double forgetting = 0.995;  // per sample, so the estimate follows slow changes
+  int scale_window_steps = 10;  // the distance scale is fitted on sums of this many steps
+  double forgetting = 0.995;    // per sample, so the estimate follows slow changes
 };
 
 class OdometryCalibrator {
@@ -35,8 +35,11 @@ class OdometryCalibrator {
  private:
   OdometryCalibratorOptions options_;
   double distance_m_ = 0.0;
-  // Distance scale: least squares of matched = s * odometry (forward components).
+  // Distance scale: least squares of matched = s * odometry, along the odometry's direction.
   double sdd_ = 0.0, sdm_ = 0.0;
+  // The window being filled: forward travel by odometry and by matching, and its steps.
+  double window_odometry_m_ = 0.0, window_matched_m_ = 0.0;
+  int window_steps_ = 0;
   // Turn: matched_theta = a * odo_theta + k * odo_distance, normal equations.
   double stt_ = 0.0, std_ = 0.0, sll_ = 0.0, smt_ = 0.0, sml_ = 0.0;
 };
