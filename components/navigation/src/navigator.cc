@@ -110,6 +110,17 @@ void Navigator::SwitchTo(Mode mode) {
 }
 
 void Navigator::HandleOrder(const Order& order) {
+  // Ordered on from a victim (anything but an emergency stop and its resume): the operator
+  // has seen to it, so it no longer stops or attracts this robot, or explore would stop
+  // it again at once.
+  if (mode_ == Mode::kStoppedAtVictim && pose_ && order.kind != Order::Kind::kStop &&
+      order.kind != Order::Kind::kResume) {
+    for (const auto& [id, victim] : victims_) {
+      if ((victim.position - pose_->position).norm() < options_.victim_stop_distance_m) {
+        released_victims_.push_back(victim.position);
+      }
+    }
+  }
   switch (order.kind) {
     case Order::Kind::kStop:
       SwitchTo(Mode::kEmergencyStop);
@@ -163,6 +174,9 @@ std::optional<Vec2> Navigator::CurrentTarget() {
 
 bool Navigator::Attracts(const Victim& victim) const {
   if (victim.confidence < options_.victim_min_confidence) return false;
+  for (const Vec2& released : released_victims_) {
+    if ((released - victim.position).norm() < 1.5 * options_.victim_stop_distance_m) return false;
+  }
   for (const auto& [id, teammate] : teammates_) {
     const auto& [position, stopped_at_victim] = teammate;
     if (stopped_at_victim &&

@@ -269,6 +269,24 @@ TEST(NavigatorTest, StopsAndStaysAtAVictimUnlessATeammateIsAlreadyThere) {
   navigator.SetPose(Pose2{Vec2(2.2, 0), 0}, 30);
   EXPECT_EQ(navigator.Update(30).mode, Mode::kStoppedAtVictim);
 
+  // Ordered to explore on, it leaves this victim: it neither stops it again nor pulls it
+  // back, while another victim still attracts. An emergency stop and its resume return to
+  // the victim.
+  navigator.HandleOrder(Order{Order::Kind::kStop});
+  navigator.HandleOrder(Order{Order::Kind::kResume});
+  EXPECT_EQ(navigator.Update(31).mode, Mode::kStoppedAtVictim);
+  Order explore{Order::Kind::kMode};
+  explore.mode = Mode::kExplore;
+  navigator.HandleOrder(explore);
+  navigator.SetVictim("robot3/4", Victim{Vec2(3.4, 0.3), 0.9});  // the same one, re-reported
+  navigator.SetVictim("robot2/2", Victim{Vec2(2.2, 6), 0.9});
+  out = navigator.Update(32);
+  EXPECT_EQ(out.mode, Mode::kExplore);
+  EXPECT_GT(out.forces.victims.y(), 0);  // towards the other one only
+  EXPECT_NEAR(out.forces.victims.x(), 0, 0.05 * out.forces.victims.norm());
+  navigator.SetPose(Pose2{Vec2(2.6, 0.2), 0}, 33);
+  EXPECT_EQ(navigator.Update(33).mode, Mode::kExplore);
+
   // A victim a teammate already stands at neither attracts nor stops this robot; a weak
   // hypothesis neither.
   Navigator other(Options(Mode::kExplore));

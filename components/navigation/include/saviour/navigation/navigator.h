@@ -210,7 +210,7 @@ class Navigator {
   // LimitSpeed over the safety points, and LimitSpeedAmongMoving over the returns that may
   // be moving.
   double SafeSpeed(double requested_mps, double angular_rps) const;
-  // Probable or definite, and no teammate already stopped at it.
+  // Probable or definite, no teammate already stopped at it, and not released by an order.
   bool Attracts(const Victim& victim) const;
 
   NavigatorOptions options_;
@@ -233,6 +233,9 @@ class Navigator {
   std::vector<Segment2> walls_;
   std::map<std::string, std::pair<Vec2, bool>> teammates_;
   std::map<std::string, Victim> victims_;
+  // Victims this robot stopped at and was then ordered on from (HandleOrder): they, and
+  // reports within 1.5 victim_stop_distance_m of them, neither stop nor attract it again.
+  std::vector<Vec2> released_victims_;
   struct VictimCue {
     Vec2 position;
     double time_s;
