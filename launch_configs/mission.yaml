@@ -27,6 +27,7 @@ arguments:
   duration: {default: 0, description: "simulated seconds, then the mission ends (0 = until Ctrl-C)"}
   seed: 1
   navigation_mode: {default: explore, description: "explore (autonomous from the start) or idle"}
+  victim_stay_s: {default: 0, description: "seconds a robot stays at a victim it reached, then explores on (0 = for good)"}
   record: {default: "true", description: "record the station's and every robot's domain to <run folder>/mission.mcap"}
   station: {default: "true", description: "run the operator station (web interface on http://127.0.0.1:<http_port>/)"}
   http_port: 8080
@@ -119,7 +120,7 @@ robot_template:
     - name: navigation
       executable: saviour-navigation
       args: [node, --robot, $(robot), --team, $(team), --use-sim-time, --mode,
-             $(arg navigation_mode)]
+             $(arg navigation_mode), -p, "victim_stay_s:=$(arg victim_stay_s)"]
       domain: $(eval $(arg domain_base) + $(index))
       wait_for: [{topic: /$(robot)/pose}]
       respawn: true

@@ -54,6 +54,7 @@ Result<NavigatorOptions> NavigatorOptionsFromParameters(const dds::Parameters& p
   b.Bind("goal_tolerance_m", &o.goal_tolerance_m);
   b.Bind("waypoint_tolerance_m", &o.waypoint_tolerance_m);
   b.Bind("victim_stop_distance_m", &o.victim_stop_distance_m);
+  b.Bind("victim_stay_s", &o.victim_stay_s);
   b.Bind("victim_min_confidence", &o.victim_min_confidence);
   b.Bind("victim_cue_timeout_s", &o.victim_cue_timeout_s);
   b.Bind("victim_cue_known_m", &o.victim_cue_known_m);

@@ -111,15 +111,10 @@ void Navigator::SwitchTo(Mode mode) {
 
 void Navigator::HandleOrder(const Order& order) {
   // Ordered on from a victim (anything but an emergency stop and its resume): the operator
-  // has seen to it, so it no longer stops or attracts this robot, or explore would stop
-  // it again at once.
-  if (mode_ == Mode::kStoppedAtVictim && pose_ && order.kind != Order::Kind::kStop &&
+  // has seen to it, or explore would stop the robot there again at once.
+  if (mode_ == Mode::kStoppedAtVictim && order.kind != Order::Kind::kStop &&
       order.kind != Order::Kind::kResume) {
-    for (const auto& [id, victim] : victims_) {
-      if ((victim.position - pose_->position).norm() < options_.victim_stop_distance_m) {
-        released_victims_.push_back(victim.position);
-      }
-    }
+    ReleaseVictimsHere();
   }
   switch (order.kind) {
     case Order::Kind::kStop:
@@ -143,6 +138,15 @@ void Navigator::HandleOrder(const Order& order) {
     case Order::Kind::kMode:
       SwitchTo(order.mode);
       break;
+  }
+}
+
+void Navigator::ReleaseVictimsHere() {
+  if (!pose_) return;
+  for (const auto& [id, victim] : victims_) {
+    if ((victim.position - pose_->position).norm() < options_.victim_stop_distance_m) {
+      released_victims_.push_back(victim.position);
+    }
   }
 }
 
@@ -281,9 +285,14 @@ NavigationOutput Navigator::Decide(double time_s) {
     for (const auto& [id, victim] : victims_) {
       if (Attracts(victim) && (victim.position - here).norm() < options_.victim_stop_distance_m) {
         SwitchTo(Mode::kStoppedAtVictim);
+        stopped_at_victim_s_ = time_s;
         break;
       }
     }
+  } else if (mode_ == Mode::kStoppedAtVictim && options_.victim_stay_s > 0 &&
+             time_s - stopped_at_victim_s_ >= options_.victim_stay_s) {
+    ReleaseVictimsHere();
+    SwitchTo(Mode::kExplore);
   }
   if (Autonomous()) {
     // Rule 6: every repeller_period_s the current position becomes a permanent repeller.

@@ -287,6 +287,20 @@ TEST(NavigatorTest, StopsAndStaysAtAVictimUnlessATeammateIsAlreadyThere) {
   navigator.SetPose(Pose2{Vec2(2.6, 0.2), 0}, 33);
   EXPECT_EQ(navigator.Update(33).mode, Mode::kExplore);
 
+  // With victim_stay_s it stays that long and then explores on, released from that victim.
+  NavigatorOptions staying = Options(Mode::kExplore);
+  staying.victim_stay_s = 20;
+  Navigator leaving(staying);
+  leaving.SetPose(Pose2{Vec2(2.2, 0), 0}, 0);
+  Scan(&leaving, 25);
+  leaving.SetVictim("robot2/1", Victim{Vec2(3, 0), 0.9});
+  EXPECT_EQ(leaving.Update(1).mode, Mode::kStoppedAtVictim);
+  EXPECT_EQ(leaving.Update(20.9).mode, Mode::kStoppedAtVictim);
+  out = leaving.Update(21);
+  EXPECT_EQ(out.mode, Mode::kExplore);
+  EXPECT_EQ(out.forces.victims.norm(), 0);
+  EXPECT_EQ(leaving.Update(22).mode, Mode::kExplore);
+
   // A victim a teammate already stands at neither attracts nor stops this robot; a weak
   // hypothesis neither.
   Navigator other(Options(Mode::kExplore));

@@ -108,7 +108,10 @@ struct NavigatorOptions {
   double goal_tolerance_m = 0.35;
   double waypoint_tolerance_m = 0.5;
   double victim_stop_distance_m = 1.0;  // rule 5: closer than this, stop and stay
-  double victim_min_confidence = 0.5;   // probable (>= 0.5) and definite victims attract
+  // How long it stays: 0 for good (the paper's rule), else this many seconds and then it
+  // explores on, released from that victim as by an order (HandleOrder).
+  double victim_stay_s = 0.0;
+  double victim_min_confidence = 0.5;  // probable (>= 0.5) and definite victims attract
   // A victim cue (the detector's sighting too far off to report) attracts like a victim, and
   // in place of the uncleared floor, so the robot goes near enough for the detector to decide,
   // for this long after it was last seen; it never stops the robot. Cues within
@@ -199,6 +202,8 @@ class Navigator {
   Pose2 MotionSinceScan(double time_s) const;
   void SwitchTo(Mode mode);
   bool Autonomous() const;
+  // Releases the victims within victim_stop_distance_m of the robot (released_victims_).
+  void ReleaseVictimsHere();
   std::optional<Vec2> CurrentTarget();
   NavigationOutput FollowField(NavigationOutput output, double time_s);
   // Force 4's direction along the planned path (ExplorationPlanOptions); nullopt: no path.
@@ -233,9 +238,11 @@ class Navigator {
   std::vector<Segment2> walls_;
   std::map<std::string, std::pair<Vec2, bool>> teammates_;
   std::map<std::string, Victim> victims_;
-  // Victims this robot stopped at and was then ordered on from (HandleOrder): they, and
-  // reports within 1.5 victim_stop_distance_m of them, neither stop nor attract it again.
+  // Victims this robot stopped at and was then ordered on from (HandleOrder) or left after
+  // victim_stay_s: they, and reports within 1.5 victim_stop_distance_m of them, neither stop
+  // nor attract it again.
   std::vector<Vec2> released_victims_;
+  double stopped_at_victim_s_ = 0;  // when rule 5 last stopped it
   struct VictimCue {
     Vec2 position;
     double time_s;
