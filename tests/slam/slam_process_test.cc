@@ -224,6 +224,23 @@ TEST(SlamProcessTest, BadArgumentsAreReportedWithoutStartingDds) {
   EXPECT_NE(ns.err.find("--namespace"), std::string::npos) << ns.err;
   auto no_robot = RunProcess({kSaviour, "slam", "node", "--domain", "68"}, 30s);
   EXPECT_NE(no_robot.exit_code, 0);
+
+  // The offline tool's --set names what is wrong before it reads the log.
+  const std::string log = "/nonexistent.clf";
+  auto typo = RunProcess(
+      {kSaviour, "slam", "run", "--carmen", log, "--out", "/dev/null", "--set", "submap_radius=3"},
+      30s);
+  EXPECT_EQ(typo.exit_code, 2);
+  EXPECT_NE(typo.err.find("unknown option 'submap_radius'"), std::string::npos) << typo.err;
+  auto word = RunProcess(
+      {kSaviour, "slam", "run", "--carmen", log, "--out", "/dev/null", "--set", "loop_closure=off"},
+      30s);
+  EXPECT_NE(word.err.find("'loop_closure' takes true or false"), std::string::npos) << word.err;
+  auto flag = RunProcess({kSaviour, "slam", "run", "--carmen", log, "--out", "/dev/null", "--set",
+                          "loop_closure=false"},
+                         30s);
+  EXPECT_EQ(flag.err.find("--set"), std::string::npos) << flag.err;
+  EXPECT_NE(flag.err.find("cannot open /nonexistent.clf"), std::string::npos) << flag.err;
 }
 
 }  // namespace

@@ -31,16 +31,28 @@ namespace {
 
 using namespace saviour::slam;
 
-// Applies a `name=value` override (names: slam_option_names.h); false on an unknown name or
-// a value that is not a number.
-bool ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
+// Applies a `name=value` override (names: slam_option_names.h; a flag takes true/false as
+// well as 1/0, as the node's -p does). Returns what is wrong with it, or "" once applied.
+std::string ApplyOverride(const std::string& kv, SegmentSlamOptions* o) {
   const size_t eq = kv.find('=');
-  if (eq == std::string::npos) return false;
+  if (eq == std::string::npos) return "expected NAME=VALUE";
+  const std::string name = kv.substr(0, eq);
   const std::string value = kv.substr(eq + 1);
-  char* end = nullptr;
-  const double v = std::strtod(value.c_str(), &end);
-  if (value.empty() || *end != '\0') return false;
-  return SetSlamOption(kv.substr(0, eq), v, o);
+  OptionKind kind;
+  if (!SlamOptionKind(name, &kind)) return "unknown option '" + name + "'";
+  const bool flag = kind == OptionKind::kFlag;
+  double v = 0.0;
+  if (flag && (value == "true" || value == "false")) {
+    v = value == "true" ? 1.0 : 0.0;
+  } else {
+    char* end = nullptr;
+    v = std::strtod(value.c_str(), &end);
+    if (value.empty() || *end != '\0') {
+      return "'" + name + "' takes " + (flag ? "true or false" : "a number");
+    }
+  }
+  if (!SetSlamOption(name, v, o)) return "'" + value + "' is out of range for '" + name + "'";
+  return "";
 }
 
 // Reads a CARMEN log's scans; false (and a message) if the file cannot be opened. Malformed
@@ -73,18 +85,17 @@ void PrintTimePerScan(const std::vector<StageTimings>& timings) {
 
 int Run(const std::string& carmen_path, const std::string& out_path, bool timing, bool loop_closure,
         bool online_poses, const std::vector<std::string>& overrides) {
-  std::vector<CarmenScan> scans;
-  CarmenReadStats stats;
-  if (!ReadScans(carmen_path, &scans, &stats)) return 2;
-
   SegmentSlamOptions options = CreateSegmentSlamOptions();
   options.loop_closure = loop_closure;
   for (const std::string& kv : overrides) {
-    if (!ApplyOverride(kv, &options)) {
-      std::cerr << "saviour-slam: unknown option override '" << kv << "'\n";
+    if (const std::string error = ApplyOverride(kv, &options); !error.empty()) {
+      std::cerr << "saviour-slam: --set " << kv << ": " << error << "\n";
       return 2;
     }
   }
+  std::vector<CarmenScan> scans;
+  CarmenReadStats stats;
+  if (!ReadScans(carmen_path, &scans, &stats)) return 2;
   SegmentSlam slam(options);
   std::vector<Pose2> online;
   int unmatched = 0;
