@@ -215,7 +215,8 @@ class Navigator {
   // LimitSpeed over the safety points, and LimitSpeedAmongMoving over the returns that may
   // be moving.
   double SafeSpeed(double requested_mps, double angular_rps) const;
-  // Probable or definite, no teammate already stopped at it, and not released by an order.
+  // Probable or definite, no teammate already stopped at it, and not released (by an order
+  // or after victim_stay_s).
   bool Attracts(const Victim& victim) const;
 
   NavigatorOptions options_;
