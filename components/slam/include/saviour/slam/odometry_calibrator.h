@@ -35,7 +35,7 @@ class OdometryCalibrator {
  private:
   OdometryCalibratorOptions options_;
   double distance_m_ = 0.0;
-  // Distance scale: least squares of matched = s * odometry, along the odometry's direction.
+  // Distance scale: least squares of matched = s * odometry over windows of forward (x) travel.
   double sdd_ = 0.0, sdm_ = 0.0;
   // The window being filled: forward travel by odometry and by matching, and its steps.
   double window_odometry_m_ = 0.0, window_matched_m_ = 0.0;
